@@ -1,0 +1,126 @@
+#include "exporters/annotator.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "scene/error.h"
+
+namespace berrysynth::exporters {
+namespace {
+
+std::array<double, 3> ToArray(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+std::string FrameStem(int64_t frame_index) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%06lld", static_cast<long long>(frame_index));
+    return buf;
+}
+
+cv::Mat QuantiseDepth(const cv::Mat& depth_m, double unit_m) {
+    BERRYSYNTH_CHECK(depth_m.type() == CV_32F);
+    cv::Mat out(depth_m.size(), CV_16U);
+    for (int y = 0; y < depth_m.rows; ++y) {
+        const float* in = depth_m.ptr<float>(y);
+        uint16_t* o = out.ptr<uint16_t>(y);
+        for (int x = 0; x < depth_m.cols; ++x) {
+            const double units = std::round(in[x] / unit_m);
+            o[x] = in[x] > 0 ? static_cast<uint16_t>(std::clamp(units, 1.0, 65535.0)) : 0;
+        }
+    }
+    return out;
+}
+
+Keypoint MakeKeypoint(const scene::CameraIntrinsics& camera, const Eigen::Vector3d& p_cam,
+                      int instance_id, const cv::Mat& instance_ids, const cv::Mat& depth_units,
+                      double depth_unit_m) {
+    const auto uv = camera.Project(p_cam);
+    if (!uv || !camera.InImage(*uv)) return {0, 0, 0};
+    const int x = static_cast<int>(std::lround(uv->x())), y = static_cast<int>(std::lround(uv->y()));
+    const double z = depth_units.at<uint16_t>(y, x) * depth_unit_m;
+    const bool visible = instance_ids.at<uint16_t>(y, x) == instance_id &&
+                         std::abs(z - p_cam.z()) <= kKeypointDepthToleranceM;
+    return {uv->x(), uv->y(), visible ? 2 : 1};
+}
+
+double AzimuthDeg(const Eigen::Vector3d& v) { return std::atan2(v.x(), -v.z()) * 180 / std::numbers::pi; }
+
+double ElevationDeg(const Eigen::Vector3d& v) {
+    return std::asin(std::clamp(-v.y(), -1.0, 1.0)) * 180 / std::numbers::pi;
+}
+
+FrameRecord Annotate(const scene::FrameDescription& frame, const renderer::RenderedFrame& rendered,
+                     const cv::Mat& depth_units) {
+    FrameRecord record;
+    ImageRecord& im = record.image;
+    const std::string stem = FrameStem(frame.frame_index);
+    im.id = frame.frame_index + 1;
+    im.file_name = "rgb/" + stem + ".png";
+    im.depth_file_name = "depth/" + stem + ".png";
+    im.instances_file_name = "instances/" + stem + ".png";
+    im.width = frame.camera.width;
+    im.height = frame.camera.height;
+    im.depth_unit_m = kDepthUnitM;
+    im.frame_index = frame.frame_index;
+    im.seed = frame.seed;
+    im.camera = frame.camera;
+    const Eigen::Matrix4d wfc = frame.world_from_camera.matrix();
+    for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) im.world_from_camera[4 * r + c] = wfc(r, c);
+    }
+
+    const Eigen::Isometry3d camera_from_world = frame.world_from_camera.inverse();
+    size_t silhouette = 0;
+    for (size_t k = 0; k < frame.instances.size(); ++k) {
+        const scene::Instance& inst = frame.instances[k];
+        if (inst.category != scene::Category::kFruit) continue;
+        const renderer::Silhouette& s = rendered.silhouettes[silhouette++];
+        BERRYSYNTH_CHECK(s.instance_id == inst.instance_id && inst.asset->axis.has_value());
+        AnnotationRecord a;
+        a.segmentation = EncodeLabel(rendered.instance_ids, inst.instance_id);
+        a.area = a.segmentation.Area();
+        if (a.area == 0) continue;  // COCO has no empty masks: a hidden fruit gets no label
+        a.id = frame.frame_index * kAnnotationIdStride + static_cast<int64_t>(k) + 1;
+        a.image_id = im.id;
+        a.category_id = static_cast<int>(scene::Category::kFruit);
+        a.instance_id = inst.instance_id;
+        const cv::Rect box = *a.segmentation.Bbox();
+        a.bbox = {box.x, box.y, box.width, box.height};
+        // The visible mask lies inside the silhouette, up to the rare pixel where the ray cast
+        // of the whole scene and of the fruit alone round differently at an edge.
+        const cv::Rect amodal = s.pixel_count > 0 ? (s.bbox | box) : box;
+        a.bbox_amodal = {amodal.x, amodal.y, amodal.width, amodal.height};
+        a.visib_fract = std::min(1.0, static_cast<double>(a.area) / std::max<int64_t>(s.pixel_count, a.area));
+
+        const scene::Asset& asset = *inst.asset;
+        const Eigen::Isometry3d camera_from_object = camera_from_world * inst.world_from_object;
+        const Eigen::Vector3d stem_cam = camera_from_object * asset.axis->stem.cast<double>();
+        const Eigen::Vector3d tip_cam = camera_from_object * asset.axis->tip.cast<double>();
+        FruitLabel f;
+        const Eigen::Vector3d v = (tip_cam - stem_cam).normalized();
+        f.stem_to_tip = ToArray(v);
+        f.stem_to_tip_world = ToArray((frame.world_from_camera.linear() * v).normalized());
+        f.azimuth_deg = AzimuthDeg(v);
+        f.elevation_deg = ElevationDeg(v);
+        f.stem_cam = ToArray(stem_cam);
+        f.tip_cam = ToArray(tip_cam);
+        const Eigen::Matrix3d r = camera_from_object.linear();
+        for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j) f.cam_R_m2c[3 * i + j] = r(i, j);
+        }
+        f.cam_t_m2c = ToArray(camera_from_object.translation() * 1000.0);
+        f.model_size_m = ToArray(scene::ComputeBounds(asset.mesh).Size().cast<double>());
+        f.asset = asset.name;
+        f.length_m = asset.fruit.length_m;
+        f.width_m = asset.fruit.width_m;
+        f.labels = asset.fruit.labels;
+        a.fruit = f;
+        a.keypoints[0] = MakeKeypoint(frame.camera, stem_cam, inst.instance_id, rendered.instance_ids, depth_units, kDepthUnitM);
+        a.keypoints[1] = MakeKeypoint(frame.camera, tip_cam, inst.instance_id, rendered.instance_ids, depth_units, kDepthUnitM);
+        record.annotations.push_back(std::move(a));
+    }
+    return record;
+}
+
+}  // namespace berrysynth::exporters

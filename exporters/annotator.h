@@ -1,0 +1,34 @@
+// Labels one rendered frame: masks, boxes, visibility, keypoints and the fruit's pose, all
+// computed from the buffers that are written to disk, so that every label agrees with them.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "exporters/dataset.h"
+#include "renderer/rendered_frame.h"
+#include "scene/frame.h"
+
+namespace berrysynth::exporters {
+
+inline constexpr double kDepthUnitM = 0.001;
+// A keypoint is visible when the depth at its pixel lies within this distance of its own z.
+inline constexpr double kKeypointDepthToleranceM = 0.005;
+
+// Depth in metres (0 = none) to the 16-bit file encoding (0 = none, saturates at 65535 units).
+cv::Mat QuantiseDepth(const cv::Mat& depth_m, double unit_m);
+
+// The COCO keypoint of a camera-frame point: its projection and visibility flag, judged on the
+// written instance map and depth (DATASET.md). Used by the annotator and the validator alike.
+Keypoint MakeKeypoint(const scene::CameraIntrinsics& camera, const Eigen::Vector3d& p_cam,
+                      int instance_id, const cv::Mat& instance_ids, const cv::Mat& depth_units,
+                      double depth_unit_m);
+
+// DATASET.md's state-space angles of a camera-frame unit vector, in degrees.
+double AzimuthDeg(const Eigen::Vector3d& v);
+double ElevationDeg(const Eigen::Vector3d& v);
+
+// `depth_units` is the quantised depth that will be written (QuantiseDepth).
+FrameRecord Annotate(const scene::FrameDescription& frame, const renderer::RenderedFrame& rendered,
+                     const cv::Mat& depth_units);
+
+}  // namespace berrysynth::exporters

@@ -1,0 +1,292 @@
+#include "exporters/coco_json.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "scene/error.h"
+
+namespace berrysynth::exporters {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+template <size_t N>
+Json Array(const std::array<double, N>& a) {
+    return Json(std::vector<double>(a.begin(), a.end()));
+}
+
+// Reading with messages that name the record and the key.
+class In {
+public:
+    In(const Json& j, std::string where) : j_(j), where_(std::move(where)) {}
+
+    const Json& At(const char* key) const {
+        if (!j_.is_object()) Fail(where_ + " must be a JSON object");
+        auto it = j_.find(key);
+        if (it == j_.end()) Fail(where_ + ": missing key '" + key + "'");
+        return *it;
+    }
+    bool Has(const char* key) const { return j_.is_object() && j_.contains(key); }
+    In Sub(const char* key) const { return In(At(key), where_ + "." + key); }
+
+    template <typename T>
+    T Get(const char* key) const {
+        const Json& v = At(key);
+        try {
+            if constexpr (std::is_integral_v<T>) {
+                if (!v.is_number_integer()) Fail(where_ + "." + key + " must be an integer");
+            } else if constexpr (std::is_floating_point_v<T>) {
+                if (!v.is_number()) Fail(where_ + "." + key + " must be a number");
+            } else if constexpr (std::is_same_v<T, std::string>) {
+                if (!v.is_string()) Fail(where_ + "." + key + " must be a string");
+            }
+            return v.get<T>();
+        } catch (const nlohmann::json::exception&) {
+            Fail(where_ + "." + key + " has the wrong type");
+        }
+    }
+
+    template <size_t N, typename T = double>
+    std::array<T, N> Fixed(const char* key) const {
+        const Json& v = At(key);
+        if (!v.is_array() || v.size() != N) Fail(where_ + "." + key + " must be a list of " + std::to_string(N) + " numbers");
+        std::array<T, N> out{};
+        for (size_t i = 0; i < N; ++i) {
+            if (!v[i].is_number()) Fail(where_ + "." + key + " must be a list of numbers");
+            out[i] = v[i].get<T>();
+        }
+        return out;
+    }
+
+    const std::string& where() const { return where_; }
+    [[noreturn]] static void Fail(const std::string& message) { ThrowBadInput(message); }
+
+private:
+    const Json& j_;
+    std::string where_;
+};
+
+Json CameraToJson(const scene::CameraIntrinsics& k) {
+    return Json{{"name", k.name}, {"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy},
+                {"distortion_model", scene::DistortionModelName(k.distortion)},
+                {"distortion_coeffs", Array(k.coeffs)}};
+}
+
+Json ImageToJson(const ImageRecord& im) {
+    return Json{{"id", im.id},
+                {"file_name", im.file_name},
+                {"width", im.width},
+                {"height", im.height},
+                {"depth_file_name", im.depth_file_name},
+                {"depth_unit_m", im.depth_unit_m},
+                {"instances_file_name", im.instances_file_name},
+                {"frame_index", im.frame_index},
+                {"seed", im.seed},
+                {"camera", CameraToJson(im.camera)},
+                {"world_from_camera", Array(im.world_from_camera)}};
+}
+
+Json AnnotationToJson(const AnnotationRecord& a) {
+    Json kp = Json::array();
+    for (const Keypoint& k : a.keypoints) kp.insert(kp.end(), {k.u, k.v, k.visibility});
+    int num_keypoints = 0;
+    for (const Keypoint& k : a.keypoints) num_keypoints += k.visibility > 0;
+    Json j{{"id", a.id},
+           {"image_id", a.image_id},
+           {"category_id", a.category_id},
+           {"iscrowd", 0},
+           {"instance_id", a.instance_id},
+           {"segmentation", {{"size", {a.segmentation.height, a.segmentation.width}},
+                             {"counts", ToCompressedString(a.segmentation.counts)}}},
+           {"area", a.area},
+           {"bbox", a.bbox},
+           {"bbox_amodal", a.bbox_amodal},
+           {"visib_fract", a.visib_fract},
+           {"keypoints", kp},
+           {"num_keypoints", num_keypoints}};
+    if (a.fruit) {
+        const FruitLabel& f = *a.fruit;
+        j["stem_to_tip"] = Array(f.stem_to_tip);
+        j["stem_to_tip_world"] = Array(f.stem_to_tip_world);
+        j["azimuth_deg"] = f.azimuth_deg;
+        j["elevation_deg"] = f.elevation_deg;
+        j["stem_cam"] = Array(f.stem_cam);
+        j["tip_cam"] = Array(f.tip_cam);
+        j["cam_R_m2c"] = Array(f.cam_R_m2c);
+        j["cam_t_m2c"] = Array(f.cam_t_m2c);
+        j["model_size_m"] = Array(f.model_size_m);
+        j["asset"] = f.asset;
+        Json fruit{{"length_m", f.length_m}, {"width_m", f.width_m}};
+        for (const auto& [key, value] : f.labels) fruit[key] = value;
+        j["fruit"] = fruit;
+    }
+    return j;
+}
+
+scene::CameraIntrinsics CameraFromJson(const In& in, int width, int height) {
+    scene::CameraIntrinsics k;
+    k.name = in.Get<std::string>("name");
+    k.width = width;
+    k.height = height;
+    k.fx = in.Get<double>("fx");
+    k.fy = in.Get<double>("fy");
+    k.cx = in.Get<double>("cx");
+    k.cy = in.Get<double>("cy");
+    const auto model = scene::ParseDistortionModel(in.Get<std::string>("distortion_model"));
+    if (!model) In::Fail(in.where() + ".distortion_model is not one of none, brown_conrady, inverse_brown_conrady");
+    k.distortion = *model;
+    k.coeffs = in.Fixed<5>("distortion_coeffs");
+    return k;
+}
+
+ImageRecord ImageFromJson(const In& in) {
+    ImageRecord im;
+    im.id = in.Get<int64_t>("id");
+    im.file_name = in.Get<std::string>("file_name");
+    im.width = in.Get<int>("width");
+    im.height = in.Get<int>("height");
+    im.depth_file_name = in.Get<std::string>("depth_file_name");
+    im.depth_unit_m = in.Get<double>("depth_unit_m");
+    im.instances_file_name = in.Get<std::string>("instances_file_name");
+    im.frame_index = in.Get<int64_t>("frame_index");
+    im.seed = in.Get<uint64_t>("seed");
+    im.camera = CameraFromJson(in.Sub("camera"), im.width, im.height);
+    im.world_from_camera = in.Fixed<16>("world_from_camera");
+    return im;
+}
+
+AnnotationRecord AnnotationFromJson(const In& in) {
+    AnnotationRecord a;
+    a.id = in.Get<int64_t>("id");
+    a.image_id = in.Get<int64_t>("image_id");
+    a.category_id = in.Get<int>("category_id");
+    a.instance_id = in.Get<int>("instance_id");
+    const In seg = in.Sub("segmentation");
+    const auto size = seg.Fixed<2, int>("size");
+    const auto rle = FromCompressedString(seg.Get<std::string>("counts"), size[0], size[1]);
+    if (!rle) In::Fail(seg.where() + ".counts is not a valid compressed RLE of size " + std::to_string(size[0]) + "x" + std::to_string(size[1]));
+    a.segmentation = *rle;
+    a.area = in.Get<int64_t>("area");
+    a.bbox = in.Fixed<4, int>("bbox");
+    a.bbox_amodal = in.Fixed<4, int>("bbox_amodal");
+    a.visib_fract = in.Get<double>("visib_fract");
+    const auto kp = in.Fixed<6>("keypoints");
+    for (int i = 0; i < 2; ++i) a.keypoints[i] = {kp[3 * i], kp[3 * i + 1], static_cast<int>(kp[3 * i + 2])};
+    if (in.Has("stem_to_tip")) {
+        FruitLabel f;
+        f.stem_to_tip = in.Fixed<3>("stem_to_tip");
+        f.stem_to_tip_world = in.Fixed<3>("stem_to_tip_world");
+        f.azimuth_deg = in.Get<double>("azimuth_deg");
+        f.elevation_deg = in.Get<double>("elevation_deg");
+        f.stem_cam = in.Fixed<3>("stem_cam");
+        f.tip_cam = in.Fixed<3>("tip_cam");
+        f.cam_R_m2c = in.Fixed<9>("cam_R_m2c");
+        f.cam_t_m2c = in.Fixed<3>("cam_t_m2c");
+        f.model_size_m = in.Fixed<3>("model_size_m");
+        f.asset = in.Get<std::string>("asset");
+        const In fruit = in.Sub("fruit");
+        f.length_m = fruit.Get<double>("length_m");
+        f.width_m = fruit.Get<double>("width_m");
+        for (const auto& [key, value] : in.At("fruit").items()) {
+            if (key == "length_m" || key == "width_m") continue;
+            if (!value.is_string()) In::Fail(fruit.where() + "." + key + " must be a string");
+            f.labels.emplace_back(key, value.get<std::string>());
+        }
+        a.fruit = f;
+    }
+    return a;
+}
+
+Json Parse(const std::string& text, const std::string& source) {
+    try {
+        return Json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+        ThrowBadInput(source + ": not valid JSON: " + e.what());
+    }
+}
+
+}  // namespace
+
+std::string FrameRecordToJson(const FrameRecord& frame) {
+    Json annotations = Json::array();
+    for (const AnnotationRecord& a : frame.annotations) annotations.push_back(AnnotationToJson(a));
+    return Json{{"image", ImageToJson(frame.image)}, {"annotations", annotations}}.dump();
+}
+
+FrameRecord FrameRecordFromJson(const std::string& text, const std::string& source) {
+    const Json j = Parse(text, source);
+    const In in(j, source);
+    FrameRecord f;
+    f.image = ImageFromJson(in.Sub("image"));
+    const Json& list = in.At("annotations");
+    if (!list.is_array()) In::Fail(source + ".annotations must be a list");
+    for (size_t i = 0; i < list.size(); ++i) {
+        f.annotations.push_back(AnnotationFromJson(In(list[i], source + ".annotations[" + std::to_string(i) + "]")));
+    }
+    return f;
+}
+
+std::string DatasetToJson(const Dataset& d) {
+    Json images = Json::array(), annotations = Json::array();
+    for (const FrameRecord& f : d.frames) {
+        images.push_back(ImageToJson(f.image));
+        for (const AnnotationRecord& a : f.annotations) annotations.push_back(AnnotationToJson(a));
+    }
+    const Json j{
+        {"info", {{"description", d.info.description}, {"version", BERRYSYNTH_VERSION},
+                  {"format_version", d.info.format_version}, {"generator", d.info.generator},
+                  {"date_created", d.info.date_created}, {"seed", d.info.seed},
+                  {"scene_spec_sha256", d.info.scene_spec_sha256}}},
+        {"licenses", Json::array({{{"id", 1}, {"name", "CC0-1.0 (synthetic data)"}, {"url", ""}}})},
+        {"categories", Json::array({{{"id", 1}, {"name", "strawberry"}, {"supercategory", "fruit"},
+                                     {"keypoints", {"stem", "tip"}}, {"skeleton", {{1, 2}}}}})},
+        {"images", images},
+        {"annotations", annotations}};
+    return j.dump(1);
+}
+
+Dataset DatasetFromJson(const std::string& text, const std::string& source) {
+    const Json j = Parse(text, source);
+    const In root(j, source);
+    Dataset d;
+    const In info = root.Sub("info");
+    d.info.description = info.Get<std::string>("description");
+    d.info.generator = info.Get<std::string>("generator");
+    d.info.date_created = info.Get<std::string>("date_created");
+    d.info.seed = info.Get<uint64_t>("seed");
+    d.info.scene_spec_sha256 = info.Get<std::string>("scene_spec_sha256");
+    d.info.format_version = info.Get<int>("format_version");
+    const Json& images = root.At("images");
+    const Json& annotations = root.At("annotations");
+    if (!images.is_array()) In::Fail(source + ".images must be a list");
+    if (!annotations.is_array()) In::Fail(source + ".annotations must be a list");
+    std::map<int64_t, size_t> frame_of_image;
+    for (size_t i = 0; i < images.size(); ++i) {
+        FrameRecord f;
+        f.image = ImageFromJson(In(images[i], source + ".images[" + std::to_string(i) + "]"));
+        if (!frame_of_image.emplace(f.image.id, d.frames.size()).second) {
+            In::Fail(source + ".images[" + std::to_string(i) + "]: duplicate image id " + std::to_string(f.image.id));
+        }
+        d.frames.push_back(std::move(f));
+    }
+    for (size_t i = 0; i < annotations.size(); ++i) {
+        const std::string where = source + ".annotations[" + std::to_string(i) + "]";
+        AnnotationRecord a = AnnotationFromJson(In(annotations[i], where));
+        auto it = frame_of_image.find(a.image_id);
+        if (it == frame_of_image.end()) In::Fail(where + ": image_id " + std::to_string(a.image_id) + " names no image");
+        d.frames[it->second].annotations.push_back(std::move(a));
+    }
+    return d;
+}
+
+Dataset ReadDataset(const std::filesystem::path& dataset_dir) {
+    const std::filesystem::path path = dataset_dir / "annotations.json";
+    std::ifstream in(path, std::ios::binary);
+    if (!in) ThrowBadInput(path.string() + ": cannot read (is this a berrysynth dataset folder?)");
+    std::stringstream text;
+    text << in.rdbuf();
+    return DatasetFromJson(text.str(), path.string());
+}
+
+}  // namespace berrysynth::exporters

@@ -1,0 +1,154 @@
+#include "exporters/dataset_writer.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "exporters/annotator.h"
+#include "exporters/coco_json.h"
+#include "scene/error.h"
+
+namespace berrysynth::exporters {
+namespace fs = std::filesystem;
+namespace {
+
+// Everything berrysynth writes at the top of a dataset folder; --force deletes only these.
+const char* const kOwnEntries[] = {"rgb", "depth", "instances", "annotations.json", "scene.yaml", ".berrysynth"};
+
+std::string ManifestJson(const RunManifest& m) {
+    return nlohmann::ordered_json{{"spec_sha256", m.spec_sha256}, {"seed", m.seed},
+                                  {"first_frame", m.first_frame}, {"frame_count", m.frame_count},
+                                  {"date_created", m.date_created}}
+        .dump(1);
+}
+
+std::vector<uchar> Encode(const cv::Mat& image, const std::string& ext, int jpeg_quality, const fs::path& path) {
+    std::vector<uchar> bytes;
+    // Level 1: most of PNG's size gain at a fraction of the default level's time.
+    const std::vector<int> params = ext == ".jpg" ? std::vector<int>{cv::IMWRITE_JPEG_QUALITY, jpeg_quality}
+                                                  : std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, 1};
+    if (!cv::imencode(ext, image, bytes, params)) ThrowIo("cannot encode " + path.string());
+    return bytes;
+}
+
+}  // namespace
+
+void WriteFileAtomically(const fs::path& path, const std::string& bytes) {
+    const fs::path tmp = path.string() + ".tmp";
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) ThrowIo("cannot write " + path.string() + ": " + std::strerror(errno));
+    size_t done = 0;
+    while (done < bytes.size()) {
+        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            const int e = errno;
+            ::close(fd);
+            ::unlink(tmp.c_str());
+            ThrowIo("cannot write " + path.string() + ": " + std::strerror(e) +
+                    (e == ENOSPC ? " (free some space, then run again with --resume)" : ""));
+        }
+        done += static_cast<size_t>(n);
+    }
+    if (::close(fd) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
+        const int e = errno;
+        ::unlink(tmp.c_str());
+        ThrowIo("cannot write " + path.string() + ": " + std::strerror(e) +
+                (e == ENOSPC ? " (free some space, then run again with --resume)" : ""));
+    }
+}
+
+std::string ReadFile(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) ThrowIo("cannot read " + path.string());
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+DatasetWriter::DatasetWriter(fs::path dir, OutputMode mode, const RunManifest& manifest,
+                             const std::string& resolved_spec_yaml, std::string image_format, int jpeg_quality)
+    : dir_(std::move(dir)), manifest_(manifest), image_format_(std::move(image_format)), jpeg_quality_(jpeg_quality) {
+    std::error_code ec;
+    const fs::path journal = dir_ / ".berrysynth";
+    const bool exists = fs::exists(dir_, ec);
+    if (exists && !fs::is_directory(dir_)) ThrowBadInput(dir_.string() + ": exists and is not a folder");
+    if (mode == OutputMode::kResume) {
+        if (!fs::is_regular_file(journal / "run.json")) {
+            ThrowBadInput(dir_.string() + ": nothing to resume (no .berrysynth/run.json); run without --resume");
+        }
+        const auto old = nlohmann::json::parse(ReadFile(journal / "run.json"), nullptr, false);
+        if (old.is_discarded() || old.value("spec_sha256", "") != manifest_.spec_sha256 ||
+            old.value("seed", uint64_t{0}) != manifest_.seed || old.value("first_frame", int64_t{-1}) != manifest_.first_frame ||
+            old.value("frame_count", int64_t{-1}) != manifest_.frame_count) {
+            ThrowBadInput(dir_.string() + ": was started with a different spec, seed or frame range; resume with the same arguments, or use --force to start over");
+        }
+        manifest_.date_created = old.value("date_created", manifest_.date_created);
+        for (const auto& entry : fs::directory_iterator(journal / "frames")) {
+            const std::string name = entry.path().filename().string();
+            if (entry.path().extension() == ".json") done_.insert(std::stoll(entry.path().stem().string()));
+            if (entry.path().extension() == ".tmp") fs::remove(entry.path());
+        }
+    } else if (exists && !fs::is_empty(dir_)) {
+        if (mode == OutputMode::kNew) {
+            ThrowBadInput(dir_.string() + ": the output folder already holds files; pass --resume to continue an interrupted run, --force to replace berrysynth's files, or choose another folder");
+        }
+        for (const char* own : kOwnEntries) fs::remove_all(dir_ / own, ec);
+        if (ec) ThrowIo("cannot clear " + dir_.string() + ": " + ec.message());
+    }
+    for (const char* sub : {"rgb", "depth", "instances", ".berrysynth/frames"}) {
+        fs::create_directories(dir_ / sub, ec);
+        if (ec) ThrowIo("cannot create " + (dir_ / sub).string() + ": " + ec.message());
+    }
+    if (mode != OutputMode::kResume) {
+        WriteFileAtomically(dir_ / "scene.yaml", resolved_spec_yaml);
+        WriteFileAtomically(journal / "run.json", ManifestJson(manifest_));
+    }
+}
+
+bool DatasetWriter::HasFrame(int64_t frame_index) const {
+    std::lock_guard lock(mutex_);
+    return done_.count(frame_index) > 0;
+}
+
+void DatasetWriter::WriteFrame(const scene::FrameDescription& frame, const renderer::RenderedFrame& rendered) {
+    const cv::Mat depth_units = QuantiseDepth(rendered.depth_m, kDepthUnitM);
+    FrameRecord record = Annotate(frame, rendered, depth_units);
+    const std::string ext = image_format_ == "jpg" ? ".jpg" : ".png";
+    const std::string stem = FrameStem(frame.frame_index);
+    record.image.file_name = "rgb/" + stem + ext;
+    const std::pair<const cv::Mat*, std::string> images[] = {
+        {&rendered.color_bgr, record.image.file_name},
+        {&depth_units, record.image.depth_file_name},
+        {&rendered.instance_ids, record.image.instances_file_name}};
+    for (const auto& [image, name] : images) {
+        const fs::path path = dir_ / name;
+        const std::vector<uchar> bytes = Encode(*image, name.ends_with(".jpg") ? ".jpg" : ".png", jpeg_quality_, path);
+        WriteFileAtomically(path, std::string(bytes.begin(), bytes.end()));
+    }
+    // The record is the commit point: a frame without one is rendered again on --resume.
+    WriteFileAtomically(dir_ / ".berrysynth" / "frames" / (stem + ".json"), FrameRecordToJson(record));
+    std::lock_guard lock(mutex_);
+    done_.insert(frame.frame_index);
+}
+
+void DatasetWriter::Finish() {
+    Dataset d;
+    d.info.generator = std::string("berrysynth ") + BERRYSYNTH_VERSION;
+    d.info.date_created = manifest_.date_created;
+    d.info.seed = manifest_.seed;
+    d.info.scene_spec_sha256 = manifest_.spec_sha256;
+    for (int64_t i = manifest_.first_frame; i < manifest_.first_frame + manifest_.frame_count; ++i) {
+        const fs::path record = dir_ / ".berrysynth" / "frames" / (FrameStem(i) + ".json");
+        d.frames.push_back(FrameRecordFromJson(ReadFile(record), record.string()));
+    }
+    WriteFileAtomically(dir_ / "annotations.json", DatasetToJson(d));
+}
+
+}  // namespace berrysynth::exporters

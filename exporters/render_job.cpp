@@ -1,0 +1,129 @@
+#include "exporters/render_job.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <ctime>
+#include <deque>
+#include <exception>
+#include <thread>
+
+#include "renderer/renderer.h"
+#include "scene/asset_library.h"
+#include "scene/sampler.h"
+
+namespace berrysynth::exporters {
+namespace {
+
+// SOURCE_DATE_EPOCH (reproducible-builds.org) pins the date so that reruns are byte-identical.
+std::string DateCreated() {
+    std::time_t t = std::time(nullptr);
+    if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH")) t = static_cast<std::time_t>(std::atoll(epoch));
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+    return buf;
+}
+
+// A bounded hand-off from the rendering thread to the writing threads.
+class WriteQueue {
+public:
+    WriteQueue(DatasetWriter& writer, int threads, size_t capacity) : writer_(writer), capacity_(capacity) {
+        for (int i = 0; i < threads; ++i) pool_.emplace_back([this] { Work(); });
+    }
+    ~WriteQueue() { Close(); }
+
+    void Push(scene::FrameDescription frame, renderer::RenderedFrame rendered) {
+        std::unique_lock lock(mutex_);
+        not_full_.wait(lock, [&] { return queue_.size() < capacity_ || error_; });
+        if (error_) return;
+        queue_.emplace_back(std::move(frame), std::move(rendered));
+        not_empty_.notify_one();
+    }
+
+    // Waits for every queued frame, then rethrows the first writing error.
+    void Close() {
+        {
+            std::lock_guard lock(mutex_);
+            closed_ = true;
+        }
+        not_empty_.notify_all();
+        for (std::thread& t : pool_) t.join();
+        pool_.clear();
+        if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    }
+
+    bool Failed() {
+        std::lock_guard lock(mutex_);
+        return error_ != nullptr;
+    }
+
+private:
+    void Work() {
+        for (;;) {
+            std::pair<scene::FrameDescription, renderer::RenderedFrame> item;
+            {
+                std::unique_lock lock(mutex_);
+                not_empty_.wait(lock, [&] { return !queue_.empty() || closed_; });
+                if (queue_.empty()) return;
+                item = std::move(queue_.front());
+                queue_.pop_front();
+                not_full_.notify_one();
+            }
+            try {
+                writer_.WriteFrame(item.first, item.second);
+            } catch (...) {
+                std::lock_guard lock(mutex_);
+                if (!error_) error_ = std::current_exception();
+                queue_.clear();
+                not_full_.notify_all();
+            }
+        }
+    }
+
+    DatasetWriter& writer_;
+    size_t capacity_;
+    std::deque<std::pair<scene::FrameDescription, renderer::RenderedFrame>> queue_;
+    std::mutex mutex_;
+    std::condition_variable not_empty_, not_full_;
+    std::exception_ptr error_;
+    bool closed_ = false;
+    std::vector<std::thread> pool_;
+};
+
+}  // namespace
+
+void RunRender(const RenderOptions& options) {
+    // Everything that can be wrong with the input is found here, before the output exists.
+    scene::SceneSpec spec = scene::LoadSceneSpec(options.spec);
+    if (options.frames) spec.frames = *options.frames;
+    if (options.seed) spec.seed = *options.seed;
+    const scene::AssetLibrary assets(spec);
+    renderer::Renderer renderer(options.threads);
+
+    const std::string resolved = scene::ResolvedSpecYaml(spec);
+    RunManifest manifest{Sha256Hex(resolved), spec.seed, 0, spec.frames, DateCreated()};
+    DatasetWriter writer(options.out, options.mode, manifest, resolved, spec.output.image_format,
+                         spec.output.jpeg_quality);
+    {
+        const int writers = std::max(1, options.threads - 1);
+        WriteQueue queue(writer, writers, static_cast<size_t>(writers) + 1);
+        const auto start = std::chrono::steady_clock::now();
+        int64_t rendered = 0;
+        for (int64_t i = 0; i < spec.frames && !queue.Failed(); ++i) {
+            if (writer.HasFrame(i)) continue;
+            scene::FrameDescription frame = scene::SampleFrame(spec, assets, i);
+            renderer::RenderedFrame buffers = renderer.Render(frame);
+            queue.Push(std::move(frame), std::move(buffers));
+            ++rendered;
+            if (!options.quiet && (rendered % 100 == 0 || i + 1 == spec.frames)) {
+                const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                std::fprintf(stderr, "berrysynth: frame %lld/%lld (%.1f frames/s)\n", static_cast<long long>(i + 1),
+                             static_cast<long long>(spec.frames), rendered / std::max(s, 1e-9));
+            }
+        }
+        queue.Close();
+    }
+    writer.Finish();
+}
+
+}  // namespace berrysynth::exporters

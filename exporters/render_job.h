@@ -1,0 +1,27 @@
+// `berrysynth render`: spec -> sampled frames -> rendered buffers -> dataset folder, with
+// encoding and writing of one frame overlapping the rendering of the next.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+
+#include "exporters/dataset_writer.h"
+
+namespace berrysynth::exporters {
+
+struct RenderOptions {
+    std::filesystem::path spec;
+    std::filesystem::path out;
+    std::optional<int64_t> frames;  // overrides the spec's `frames`
+    std::optional<uint64_t> seed;   // overrides the spec's `seed`
+    int threads = 2;
+    OutputMode mode = OutputMode::kNew;
+    bool quiet = false;
+};
+
+// Throws Error on bad input (before anything is written) or on I/O failure (finished frames
+// stay committed for --resume).
+void RunRender(const RenderOptions& options);
+
+}  // namespace berrysynth::exporters

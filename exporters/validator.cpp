@@ -1,0 +1,202 @@
+#include "exporters/validator.h"
+
+#include <Eigen/Geometry>
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <thread>
+
+#include "exporters/annotator.h"
+#include "exporters/coco_json.h"
+#include "scene/error.h"
+
+namespace berrysynth::exporters {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr double kUnitTolerance = 1e-6;
+// Depth pixels are 1 mm steps: a back-projected point may sit half a unit off the surface.
+constexpr double kOnFruitToleranceM = 0.0015;
+
+template <typename T>
+std::string Str(const T& values) {
+    std::ostringstream s;
+    s << "[";
+    for (size_t i = 0; i < values.size(); ++i) s << (i ? ", " : "") << values[i];
+    s << "]";
+    return s.str();
+}
+
+Eigen::Vector3d Vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
+class FrameChecker {
+public:
+    FrameChecker(const fs::path& dir, const FrameRecord& frame, std::vector<Problem>& out)
+        : dir_(dir), frame_(frame), out_(out) {}
+
+    void Run() {
+        const ImageRecord& im = frame_.image;
+        if (im.id != im.frame_index + 1) Report(im.file_name, im.id, "image id: expected frame_index + 1 = " + std::to_string(im.frame_index + 1) + ", found " + std::to_string(im.id));
+        const cv::Mat rgb = Load(im.file_name, CV_8UC3);
+        const cv::Mat depth = Load(im.depth_file_name, CV_16UC1);
+        const cv::Mat ids = Load(im.instances_file_name, CV_16UC1);
+        (void)rgb;
+        if (ids.empty()) return;
+        for (const AnnotationRecord& a : frame_.annotations) CheckAnnotation(a, ids, depth);
+    }
+
+private:
+    void Report(const std::string& file, long long id, const std::string& what) { out_.push_back({file, id, what}); }
+
+    cv::Mat Load(const std::string& name, int type) {
+        const fs::path path = dir_ / name;
+        if (!fs::is_regular_file(path)) {
+            Report(name, frame_.image.id, "file is missing");
+            return {};
+        }
+        cv::Mat m = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+        if (m.empty()) {
+            Report(name, frame_.image.id, "cannot be decoded as an image");
+            return {};
+        }
+        if (m.type() != type) {
+            Report(name, frame_.image.id, "pixel type: expected " + cv::typeToString(type) + ", found " + cv::typeToString(m.type()) + " (wrong bit depth or channel count)");
+            return {};
+        }
+        if (m.cols != frame_.image.width || m.rows != frame_.image.height) {
+            Report(name, frame_.image.id, "size: expected " + std::to_string(frame_.image.width) + "x" + std::to_string(frame_.image.height) + ", found " + std::to_string(m.cols) + "x" + std::to_string(m.rows));
+            return {};
+        }
+        return m;
+    }
+
+    void Near(long long id, const std::string& what, const Eigen::VectorXd& expected, const Eigen::VectorXd& found, double tolerance) {
+        if ((expected - found).cwiseAbs().maxCoeff() <= tolerance) return;
+        std::ostringstream e, f;
+        e << expected.transpose().format(Eigen::IOFormat(8, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]"));
+        f << found.transpose().format(Eigen::IOFormat(8, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]"));
+        Report("annotations.json", id, what + ": expected " + e.str() + ", found " + f.str());
+    }
+
+    void CheckAnnotation(const AnnotationRecord& a, const cv::Mat& ids, const cv::Mat& depth) {
+        const ImageRecord& im = frame_.image;
+        const std::string file = "annotations.json";
+        if (a.id < 1) Report(file, a.id, "id must be >= 1 (pycocotools never matches id 0)");
+        if (a.category_id != 1) Report(file, a.id, "category_id: expected 1 (strawberry), found " + std::to_string(a.category_id));
+        if (a.segmentation.height != im.height || a.segmentation.width != im.width) {
+            Report(file, a.id, "segmentation size: expected [" + std::to_string(im.height) + ", " + std::to_string(im.width) + "], found [" + std::to_string(a.segmentation.height) + ", " + std::to_string(a.segmentation.width) + "]");
+            return;
+        }
+        const Rle truth = EncodeLabel(ids, static_cast<uint16_t>(a.instance_id));
+        if (truth.counts != a.segmentation.counts) {
+            const cv::Mat diff = Decode(truth) != Decode(a.segmentation);
+            Report(file, a.id, "mask differs from " + im.instances_file_name + " == " + std::to_string(a.instance_id) + " on " + std::to_string(cv::countNonZero(diff)) + " pixels");
+        }
+        const int64_t area = a.segmentation.Area();
+        if (a.area != area) Report(file, a.id, "area: expected " + std::to_string(area) + " (mask pixel count), found " + std::to_string(a.area));
+        const auto box = a.segmentation.Bbox();
+        const std::array<int, 4> bbox = box ? std::array<int, 4>{box->x, box->y, box->width, box->height} : std::array<int, 4>{};
+        if (a.bbox != bbox) Report(file, a.id, "bbox: expected " + Str(bbox) + ", found " + Str(a.bbox));
+        const cv::Rect amodal(a.bbox_amodal[0], a.bbox_amodal[1], a.bbox_amodal[2], a.bbox_amodal[3]);
+        const cv::Rect visible(bbox[0], bbox[1], bbox[2], bbox[3]);
+        if ((amodal & visible) != visible || (amodal & cv::Rect(0, 0, im.width, im.height)) != amodal) {
+            Report(file, a.id, "bbox_amodal " + Str(a.bbox_amodal) + " must contain bbox " + Str(bbox) + " and lie inside the image");
+        }
+        if (!(a.visib_fract >= 0 && a.visib_fract <= 1)) Report(file, a.id, "visib_fract must lie in [0, 1], found " + std::to_string(a.visib_fract));
+        if (!a.fruit) {
+            Report(file, a.id, "a strawberry annotation needs stem_to_tip and the other fruit keys");
+            return;
+        }
+        const FruitLabel& f = *a.fruit;
+        const Eigen::Vector3d v = Vec(f.stem_to_tip), stem = Vec(f.stem_cam), tip = Vec(f.tip_cam);
+        Near(a.id, "|stem_to_tip|", Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Constant(1, v.norm()), kUnitTolerance);
+        Near(a.id, "|stem_to_tip_world|", Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Constant(1, Vec(f.stem_to_tip_world).norm()), kUnitTolerance);
+        Near(a.id, "stem_to_tip vs normalize(tip_cam - stem_cam)", (tip - stem).normalized(), v, kUnitTolerance);
+        const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> r(f.cam_R_m2c.data());
+        Near(a.id, "cam_R_m2c orthonormal (R R^T)", Eigen::Matrix3d::Identity().reshaped(), (r * r.transpose()).reshaped(), kUnitTolerance);
+        Near(a.id, "stem_to_tip vs cam_R_m2c third column", r.col(2), v, kUnitTolerance);
+        const Eigen::Matrix<double, 4, 4, Eigen::RowMajor> wfc(im.world_from_camera.data());
+        Near(a.id, "stem_to_tip_world vs world_from_camera * stem_to_tip", wfc.topLeftCorner<3, 3>() * v, Vec(f.stem_to_tip_world), kUnitTolerance);
+        Near(a.id, "azimuth_deg", Eigen::VectorXd::Constant(1, AzimuthDeg(v)), Eigen::VectorXd::Constant(1, f.azimuth_deg), 1e-6);
+        Near(a.id, "elevation_deg", Eigen::VectorXd::Constant(1, ElevationDeg(v)), Eigen::VectorXd::Constant(1, f.elevation_deg), 1e-6);
+        if (!depth.empty()) {
+            const Keypoint expected[2] = {MakeKeypoint(im.camera, stem, a.instance_id, ids, depth, im.depth_unit_m),
+                                          MakeKeypoint(im.camera, tip, a.instance_id, ids, depth, im.depth_unit_m)};
+            for (int k = 0; k < 2; ++k) {
+                const Keypoint& found = a.keypoints[k];
+                const std::string name = k == 0 ? "stem" : "tip";
+                Near(a.id, name + " keypoint (u, v)", Eigen::Vector2d(expected[k].u, expected[k].v), Eigen::Vector2d(found.u, found.v), 1e-6);
+                if (expected[k].visibility != found.visibility) {
+                    Report(file, a.id, name + " keypoint visibility: expected " + std::to_string(expected[k].visibility) + ", found " + std::to_string(found.visibility));
+                }
+            }
+            CheckDepthOnFruit(a, ids, depth);
+        }
+    }
+
+    // Back-projects the fruit's visible depth pixels: each must lie inside its model's box.
+    void CheckDepthOnFruit(const AnnotationRecord& a, const cv::Mat& ids, const cv::Mat& depth) {
+        const ImageRecord& im = frame_.image;
+        const FruitLabel& f = *a.fruit;
+        const Eigen::Vector3d centre = Vec(f.cam_t_m2c) / 1000.0;
+        const double radius = 0.5 * Vec(f.model_size_m).norm() + kOnFruitToleranceM;
+        int64_t off = 0, checked = 0;
+        const int x0 = a.bbox[0], y0 = a.bbox[1];
+        for (int y = y0; y < y0 + a.bbox[3]; ++y) {
+            for (int x = x0; x < x0 + a.bbox[2]; ++x) {
+                if (ids.at<uint16_t>(y, x) != a.instance_id || depth.at<uint16_t>(y, x) == 0) continue;
+                const Eigen::Vector3d p = depth.at<uint16_t>(y, x) * im.depth_unit_m * im.camera.Unproject({x, y});
+                ++checked;
+                off += (p - centre).norm() > radius;
+            }
+        }
+        if (off > 0) {
+            Report(im.depth_file_name, a.id, std::to_string(off) + " of " + std::to_string(checked) + " visible depth pixels lie off the fruit (farther than " + std::to_string(radius) + " m from its centre)");
+        }
+    }
+
+    const fs::path& dir_;
+    const FrameRecord& frame_;
+    std::vector<Problem>& out_;
+};
+
+}  // namespace
+
+std::string Problem::ToString() const {
+    return file + (id != 0 ? ": id " + std::to_string(id) : "") + ": " + what;
+}
+
+ValidationReport ValidateDataset(const fs::path& dir, int threads) {
+    ValidationReport report;
+    Dataset d;
+    try {
+        d = ReadDataset(dir);
+    } catch (const Error& e) {
+        report.problems.push_back({"annotations.json", 0, e.what()});
+        return report;
+    }
+    std::map<int64_t, int> seen;
+    for (const FrameRecord& f : d.frames) {
+        ++report.images;
+        for (const AnnotationRecord& a : f.annotations) {
+            ++report.annotations;
+            if (++seen[a.id] == 2) report.problems.push_back({"annotations.json", a.id, "duplicate annotation id"});
+        }
+    }
+    std::vector<std::vector<Problem>> per_frame(d.frames.size());
+    std::atomic<size_t> next{0};
+    std::vector<std::thread> pool;
+    for (int t = 0; t < std::max(1, threads); ++t) {
+        pool.emplace_back([&] {
+            for (size_t i; (i = next++) < d.frames.size();) FrameChecker(dir, d.frames[i], per_frame[i]).Run();
+        });
+    }
+    for (std::thread& t : pool) t.join();
+    for (auto& p : per_frame) report.problems.insert(report.problems.end(), p.begin(), p.end());
+    return report;
+}
+
+}  // namespace berrysynth::exporters

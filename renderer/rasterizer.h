@@ -1,0 +1,30 @@
+// The raster pass: shaded sRGB colour and z-depth of a frame, drawn with OpenGL 4.5 core.
+// Meshes are uploaded once per asset and drawn per instance.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <memory>
+
+#include "scene/frame.h"
+
+namespace berrysynth::renderer {
+
+class GlContext;
+
+class Rasterizer {
+public:
+    explicit Rasterizer(GlContext& context);
+    ~Rasterizer();
+    Rasterizer(const Rasterizer&) = delete;
+    Rasterizer& operator=(const Rasterizer&) = delete;
+
+    // Fills color_bgr (CV_8UC3) and depth_m (CV_32F, 0 where nothing was drawn), reusing their
+    // storage when the size is unchanged.
+    void Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, cv::Mat& depth_m);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace berrysynth::renderer

@@ -1,0 +1,205 @@
+#include "renderer/ray_caster.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unordered_map>
+
+#include "scene/error.h"
+
+namespace berrysynth::renderer {
+namespace {
+
+void OnEmbreeError(void* user, RTCError code, const char* message) {
+    auto* last = static_cast<std::string*>(user);
+    *last = "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : "");
+}
+
+// Runs body(row_begin, row_end) on `threads` threads over interleaved bands of rows.
+template <typename Body>
+void ParallelRows(int rows, int threads, const Body& body) {
+    constexpr int kBand = 8;
+    if (threads <= 1) {
+        body(0, rows);
+        return;
+    }
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) {
+        pool.emplace_back([&, t] {
+            for (int y = t * kBand; y < rows; y += threads * kBand) body(y, std::min(rows, y + kBand));
+        });
+    }
+    for (std::thread& th : pool) th.join();
+}
+
+}  // namespace
+
+struct RayCaster::Impl {
+    int threads;
+    std::string last_error;
+    RTCDevice device = nullptr;
+    std::unordered_map<uint32_t, RTCScene> blas;  // one bottom-level scene per asset id
+    RTCScene top = nullptr;
+
+    void Check(const char* what) {
+        if (!last_error.empty()) {
+            const std::string e = last_error;
+            last_error.clear();
+            ThrowIo(std::string(what) + ": " + e);
+        }
+    }
+
+    RTCScene AssetScene(const scene::Asset& asset) {
+        auto it = blas.find(asset.id);
+        if (it != blas.end()) return it->second;
+        const scene::Mesh& m = asset.mesh;
+        RTCScene s = rtcNewScene(device);
+        rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_HIGH);
+        RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.positions.size()));
+        for (size_t i = 0; i < m.positions.size(); ++i) std::copy_n(m.positions[i].data(), 3, v + 3 * i);
+        auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.triangles.size()));
+        for (size_t i = 0; i < m.triangles.size(); ++i) {
+            for (int k = 0; k < 3; ++k) idx[3 * i + k] = static_cast<unsigned>(m.triangles[i][k]);
+        }
+        rtcCommitGeometry(g);
+        rtcAttachGeometry(s, g);
+        rtcReleaseGeometry(g);
+        rtcCommitScene(s);
+        Check("building the BVH of a mesh");
+        return blas.emplace(asset.id, s).first->second;
+    }
+};
+
+RayCaster::RayCaster(int threads) : impl_(std::make_unique<Impl>()) {
+    impl_->threads = std::max(1, threads);
+    const std::string config = "threads=" + std::to_string(impl_->threads);
+    impl_->device = rtcNewDevice(config.c_str());
+    if (impl_->device == nullptr) ThrowIo("Embree could not create a device");
+    rtcSetDeviceErrorFunction(impl_->device, OnEmbreeError, &impl_->last_error);
+}
+
+RayCaster::~RayCaster() {
+    if (impl_->top) rtcReleaseScene(impl_->top);
+    for (auto& [id, s] : impl_->blas) rtcReleaseScene(s);
+    rtcReleaseDevice(impl_->device);
+}
+
+void RayCaster::Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m) {
+    Impl& r = *impl_;
+    if (r.top) rtcReleaseScene(r.top);
+    r.top = rtcNewScene(r.device);
+    const Eigen::Isometry3d camera_from_world = frame.world_from_camera.inverse();
+    for (size_t i = 0; i < frame.instances.size(); ++i) {
+        const scene::Instance& inst = frame.instances[i];
+        RTCGeometry g = rtcNewGeometry(r.device, RTC_GEOMETRY_TYPE_INSTANCE);
+        rtcSetGeometryInstancedScene(g, r.AssetScene(*inst.asset));
+        const Eigen::Matrix<float, 3, 4> camera_from_object = (camera_from_world * inst.world_from_object).matrix().topRows<3>().cast<float>();
+        rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, camera_from_object.data());
+        rtcCommitGeometry(g);
+        rtcAttachGeometryByID(r.top, g, static_cast<unsigned>(i));
+        rtcReleaseGeometry(g);
+    }
+    rtcCommitScene(r.top);
+    r.Check("building the scene's top-level BVH");
+
+    const scene::CameraIntrinsics& k = frame.camera;
+    instance_ids.create(k.height, k.width, CV_16U);
+    depth_m.create(k.height, k.width, CV_32F);
+    ParallelRows(k.height, r.threads, [&](int y0, int y1) {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        for (int y = y0; y < y1; ++y) {
+            uint16_t* ids = instance_ids.ptr<uint16_t>(y);
+            float* depth = depth_m.ptr<float>(y);
+            for (int x = 0; x < k.width; ++x) {
+                RTCRayHit rh{};
+                // Direction with z = 1, so the hit distance t is the z-depth itself.
+                rh.ray.dir_x = static_cast<float>((x - k.cx) / k.fx);
+                rh.ray.dir_y = static_cast<float>((y - k.cy) / k.fy);
+                rh.ray.dir_z = 1.0f;
+                rh.ray.tnear = 0.0f;
+                rh.ray.tfar = std::numeric_limits<float>::infinity();
+                rh.ray.mask = 0xFFFFFFFF;
+                rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                rtcIntersect1(r.top, &context, &rh);
+                if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+                    ids[x] = 0;
+                    depth[x] = 0;
+                } else {
+                    ids[x] = frame.instances[rh.hit.instID[0]].instance_id;
+                    depth[x] = rh.ray.tfar;
+                }
+            }
+        }
+    });
+}
+
+std::vector<Silhouette> RayCaster::FruitSilhouettes(const scene::FrameDescription& frame) {
+    Impl& r = *impl_;
+    const scene::CameraIntrinsics& k = frame.camera;
+    const Eigen::Isometry3d camera_from_world = frame.world_from_camera.inverse();
+    std::vector<Silhouette> out;
+    for (const scene::Instance& inst : frame.instances) {
+        if (inst.category != scene::Category::kFruit) continue;
+        Silhouette s;
+        s.instance_id = inst.instance_id;
+        const Eigen::Isometry3d camera_from_object = camera_from_world * inst.world_from_object;
+        const Eigen::Isometry3d object_from_camera = camera_from_object.inverse();
+        // Only pixels inside the projected bounding box can see the fruit.
+        const scene::Bounds b = scene::ComputeBounds(inst.asset->mesh);
+        int x0 = 0, y0 = 0, x1 = k.width - 1, y1 = k.height - 1;
+        bool behind = false;
+        double u_min = 1e30, v_min = 1e30, u_max = -1e30, v_max = -1e30;
+        for (int c = 0; c < 8; ++c) {
+            const Eigen::Vector3d corner((c & 1 ? b.max : b.min).x(), (c & 2 ? b.max : b.min).y(), (c & 4 ? b.max : b.min).z());
+            const Eigen::Vector3d p = camera_from_object * corner;
+            if (p.z() <= 1e-6) {
+                behind = true;
+                break;
+            }
+            const double u = k.fx * p.x() / p.z() + k.cx, v = k.fy * p.y() / p.z() + k.cy;
+            u_min = std::min(u_min, u), u_max = std::max(u_max, u);
+            v_min = std::min(v_min, v), v_max = std::max(v_max, v);
+        }
+        if (!behind) {
+            x0 = std::max(x0, static_cast<int>(std::floor(u_min)));
+            y0 = std::max(y0, static_cast<int>(std::floor(v_min)));
+            x1 = std::min(x1, static_cast<int>(std::ceil(u_max)));
+            y1 = std::min(y1, static_cast<int>(std::ceil(v_max)));
+        }
+        RTCScene object_scene = r.AssetScene(*inst.asset);
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        const Eigen::Vector3f origin = object_from_camera.translation().cast<float>();
+        const Eigen::Matrix3f rotation = object_from_camera.linear().cast<float>();
+        int bx0 = k.width, by0 = k.height, bx1 = -1, by1 = -1;
+        for (int y = y0; y <= y1; ++y) {
+            for (int x = x0; x <= x1; ++x) {
+                const Eigen::Vector3f d = rotation * Eigen::Vector3f(static_cast<float>((x - k.cx) / k.fx), static_cast<float>((y - k.cy) / k.fy), 1.0f);
+                RTCRay ray{};
+                ray.org_x = origin.x(), ray.org_y = origin.y(), ray.org_z = origin.z();
+                ray.dir_x = d.x(), ray.dir_y = d.y(), ray.dir_z = d.z();
+                ray.tnear = 0.0f;
+                ray.tfar = std::numeric_limits<float>::infinity();
+                ray.mask = 0xFFFFFFFF;
+                rtcOccluded1(object_scene, &context, &ray);
+                if (ray.tfar >= 0) continue;  // Embree sets tfar = -inf on a hit
+                ++s.pixel_count;
+                bx0 = std::min(bx0, x), by0 = std::min(by0, y), bx1 = std::max(bx1, x), by1 = std::max(by1, y);
+            }
+        }
+        if (s.pixel_count > 0) s.bbox = cv::Rect(bx0, by0, bx1 - bx0 + 1, by1 - by0 + 1);
+        out.push_back(s);
+    }
+    r.Check("casting silhouettes");
+    return out;
+}
+
+}  // namespace berrysynth::renderer

@@ -1,0 +1,32 @@
+// The ray-cast pass (Embree 3): one ray through each pixel centre of the frame's camera gives
+// the instance id and z-depth of the nearest surface, and per-fruit unoccluded silhouettes.
+// Units: metres. Sentinels: id 0 and depth 0 where a ray hits nothing.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <memory>
+#include <vector>
+
+#include "renderer/rendered_frame.h"
+#include "scene/frame.h"
+
+namespace berrysynth::renderer {
+
+class RayCaster {
+public:
+    explicit RayCaster(int threads);
+    ~RayCaster();
+    RayCaster(const RayCaster&) = delete;
+    RayCaster& operator=(const RayCaster&) = delete;
+
+    // Fills instance_ids (CV_16U) and depth_m (CV_32F) for the frame's pinhole camera.
+    void Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m);
+    // The unoccluded silhouette of each fruit instance of the last Cast() frame, in order.
+    std::vector<Silhouette> FruitSilhouettes(const scene::FrameDescription& frame);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace berrysynth::renderer

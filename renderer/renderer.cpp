@@ -1,0 +1,26 @@
+#include "renderer/renderer.h"
+
+#include "renderer/gl_context.h"
+#include "renderer/rasterizer.h"
+#include "renderer/ray_caster.h"
+#include "scene/error.h"
+
+namespace berrysynth::renderer {
+
+Renderer::Renderer(int threads)
+    : context_(std::make_unique<GlContext>(threads)),
+      rasterizer_(std::make_unique<Rasterizer>(*context_)),
+      ray_caster_(std::make_unique<RayCaster>(threads)) {}
+
+Renderer::~Renderer() = default;
+
+RenderedFrame Renderer::Render(const scene::FrameDescription& frame) {
+    BERRYSYNTH_CHECK(frame.camera.width > 0 && frame.camera.height > 0);
+    RenderedFrame out;
+    rasterizer_->Draw(frame, out.color_bgr, out.raster_depth_m);
+    ray_caster_->Cast(frame, out.instance_ids, out.depth_m);
+    out.silhouettes = ray_caster_->FruitSilhouettes(frame);
+    return out;
+}
+
+}  // namespace berrysynth::renderer

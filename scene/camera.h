@@ -1,0 +1,49 @@
+// The camera model, in one place for the raster pass, the ray cast and the labels.
+//
+// Conventions (DATASET.md): OpenCV camera frame (x right, y down, z forward), pixel (u, v) with
+// the centre of the top-left pixel at (0, 0), metres.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+
+namespace berrysynth::scene {
+
+enum class DistortionModel {
+    kNone,
+    kBrownConrady,         // librealsense RS2_DISTORTION_BROWN_CONRADY (OpenCV's model)
+    kInverseBrownConrady,  // librealsense RS2_DISTORTION_INVERSE_BROWN_CONRADY (colour streams)
+};
+std::string DistortionModelName(DistortionModel model);
+std::optional<DistortionModel> ParseDistortionModel(const std::string& name);
+
+struct CameraIntrinsics {
+    std::string name = "pinhole";
+    int width = 640;
+    int height = 480;
+    double fx = 616.0;
+    double fy = 616.0;
+    double cx = 319.5;
+    double cy = 239.5;
+    DistortionModel distortion = DistortionModel::kNone;
+    std::array<double, 5> coeffs{};  // k1, k2, p1, p2, k3
+
+    // Projects a camera-frame point with the distortion applied; nullopt when z <= 0.
+    std::optional<Eigen::Vector2d> Project(const Eigen::Vector3d& p_cam) const;
+    // The ray direction (z = 1) through pixel (u, v), undoing the distortion.
+    Eigen::Vector3d Unproject(const Eigen::Vector2d& uv) const;
+    // Pinhole only: normalised image coordinates to pixels, and back.
+    Eigen::Vector2d PinholeProject(const Eigen::Vector2d& xy) const;
+    bool InImage(const Eigen::Vector2d& uv) const;
+    double HorizontalFovDeg() const;
+    double VerticalFovDeg() const;
+};
+
+// Distortion in normalised image coordinates (x = X/Z, y = Y/Z), as librealsense's
+// rs2_project_point_to_pixel applies it, and its iterative inverse.
+Eigen::Vector2d Distort(const CameraIntrinsics& k, const Eigen::Vector2d& xy);
+Eigen::Vector2d Undistort(const CameraIntrinsics& k, const Eigen::Vector2d& xy_distorted);
+
+}  // namespace berrysynth::scene

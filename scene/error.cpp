@@ -1,0 +1,29 @@
+#include "scene/error.h"
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace berrysynth {
+
+std::string FileLoc::ToString() const {
+    if (line <= 0) return file;
+    return file + ":" + std::to_string(line) + ":" + std::to_string(column);
+}
+
+Error::Error(Kind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
+
+void ThrowAt(const FileLoc& loc, const std::string& message) {
+    throw Error(Error::Kind::kBadInput, loc.ToString() + ": " + message);
+}
+
+void ThrowBadInput(const std::string& message) { throw Error(Error::Kind::kBadInput, message); }
+
+void ThrowIo(const std::string& message) { throw Error(Error::Kind::kIo, message); }
+
+void CheckFailed(const char* condition, const char* file, int line) {
+    std::fprintf(stderr, "berrysynth: internal error: check '%s' failed at %s:%d\n", condition, file,
+                 line);
+    std::abort();
+}
+
+}  // namespace berrysynth

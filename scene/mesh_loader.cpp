@@ -1,0 +1,69 @@
+#include "scene/mesh_loader.h"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <assimp/Importer.hpp>
+#include <Eigen/Geometry>
+#include <cmath>
+
+namespace berrysynth::scene {
+namespace {
+
+Eigen::Vector3f MaterialColor(const aiScene* scene, const aiMesh* mesh) {
+    aiColor4D diffuse(0.6f, 0.6f, 0.6f, 1.0f);
+    if (mesh->mMaterialIndex < scene->mNumMaterials) {
+        scene->mMaterials[mesh->mMaterialIndex]->Get(AI_MATKEY_COLOR_DIFFUSE, diffuse);
+    }
+    return {diffuse.r, diffuse.g, diffuse.b};
+}
+
+}  // namespace
+
+Mesh LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
+    const std::string where = named_at.ToString() + ": mesh '" + path.string() + "'";
+    Assimp::Importer importer;
+    // PreTransformVertices flattens the node hierarchy with its transforms; points and lines
+    // are dropped by SortByPType + the ignore flags.
+    importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+    const aiScene* scene = importer.ReadFile(
+        path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                           aiProcess_PreTransformVertices | aiProcess_SortByPType |
+                           aiProcess_GenSmoothNormals | aiProcess_FindInvalidData);
+    if (scene == nullptr) {
+        ThrowBadInput(where + ": cannot be read: " + importer.GetErrorString() +
+                      " (is it a mesh format assimp reads: OBJ, PLY, STL, DAE, glTF, FBX?)");
+    }
+    Mesh out;
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+        const aiMesh* in = scene->mMeshes[m];
+        if (!(in->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+        Mesh part;
+        const Eigen::Vector3f fallback = MaterialColor(scene, in);
+        for (unsigned i = 0; i < in->mNumVertices; ++i) {
+            const aiVector3D& v = in->mVertices[i];
+            if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
+                ThrowBadInput(where + ": vertex " + std::to_string(i) + " is not finite (NaN or infinite); repair the mesh");
+            }
+            part.positions.emplace_back(v.x, v.y, v.z);
+            part.normals.push_back(in->HasNormals() ? Eigen::Vector3f(in->mNormals[i].x, in->mNormals[i].y, in->mNormals[i].z) : Eigen::Vector3f::UnitZ());
+            part.colors.push_back(in->HasVertexColors(0) ? Eigen::Vector3f(in->mColors[0][i].r, in->mColors[0][i].g, in->mColors[0][i].b) : fallback);
+            if (in->HasTextureCoords(0)) part.uvs.emplace_back(in->mTextureCoords[0][i].x, in->mTextureCoords[0][i].y);
+        }
+        for (unsigned f = 0; f < in->mNumFaces; ++f) {
+            const aiFace& face = in->mFaces[f];
+            if (face.mNumIndices != 3) continue;
+            part.triangles.emplace_back(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
+        }
+        out.Append(part);
+    }
+    if (out.triangles.empty()) ThrowBadInput(where + ": has no triangles; export the surface, not just points or lines");
+    double area = 0;
+    for (const Eigen::Vector3i& t : out.triangles) {
+        area += (out.positions[t[1]] - out.positions[t[0]]).cross(out.positions[t[2]] - out.positions[t[0]]).norm();
+    }
+    if (!(area > 0)) ThrowBadInput(where + ": all triangles have zero area");
+    return out;
+}
+
+}  // namespace berrysynth::scene

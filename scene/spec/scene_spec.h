@@ -1,0 +1,96 @@
+// The scene spec as plain data: what the YAML says, validated, every value with its location.
+// docs/scene-spec.md documents each key; spec_loader.cpp is the only reader of YAML.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scene/camera.h"
+#include "scene/error.h"
+#include "scene/spec/scalar.h"
+
+namespace berrysynth::scene {
+
+using Vec3Spec = std::array<Scalar, 3>;
+
+struct LookAtSpec {
+    Vec3Spec eye;
+    Vec3Spec target;
+    Eigen::Vector3d up{0, 0, 1};
+    FileLoc loc;
+};
+
+struct CameraSpec {
+    CameraIntrinsics intrinsics;
+    LookAtSpec look_at;
+    FileLoc loc;
+};
+
+struct LightSpec {
+    enum class Type { kDirectional, kPoint };
+    Type type = Type::kDirectional;
+    Vec3Spec direction;  // directional: the direction the light travels, world frame
+    Vec3Spec position;   // point: world position, metres
+    Eigen::Vector3f color{1, 1, 1};  // linear RGB
+    Scalar intensity;                // directional: irradiance scale; point: at 1 m
+    FileLoc loc;
+};
+
+struct AmbientSpec {
+    Eigen::Vector3f sky{0.35f, 0.4f, 0.5f};  // linear RGB from above
+    Eigen::Vector3f ground{0.15f, 0.12f, 0.1f};  // linear RGB from below
+    Scalar intensity = Scalar::Constant(1.0);
+};
+
+struct BackgroundSpec {
+    Eigen::Vector3f color{0.45f, 0.55f, 0.7f};  // linear RGB where no object is hit
+    std::optional<Eigen::Vector3f> ground_color;  // a ground plane at z = ground_height_m
+    double ground_height_m = 0;
+    double ground_size_m = 4;
+    FileLoc loc;
+};
+
+struct FruitSpec {
+    std::filesystem::path mesh;  // resolved against the spec's folder
+    std::string mesh_as_written;  // as the spec names it: recorded in annotations
+    Eigen::Vector3d stem;         // mesh coordinates (before scale)
+    Eigen::Vector3d tip;
+    double scale = 1.0;           // mesh units to metres
+    Vec3Spec position;            // world, metres: where the model origin (bbox centre) goes
+    Vec3Spec direction;           // world stem-to-tip direction (normalised when sampled)
+    Scalar spin_deg = Scalar::Constant(0);  // rotation about the stem-to-tip axis
+    FileLoc loc;
+};
+
+struct OutputSpec {
+    std::string image_format = "png";  // png | jpg
+    int jpeg_quality = 95;
+};
+
+struct SceneSpec {
+    std::filesystem::path file;  // the spec's own path
+    uint64_t seed = 0;
+    int64_t frames = 1;
+    CameraSpec camera;
+    BackgroundSpec background;
+    AmbientSpec ambient;
+    std::vector<LightSpec> lights;
+    std::vector<FruitSpec> fruit;
+    OutputSpec output;
+    std::string source_yaml;  // the spec's text, for ResolvedSpecYaml
+};
+
+// Parses and validates a spec; throws Error with "file:line:col: ..." on bad input.
+SceneSpec LoadSceneSpec(const std::filesystem::path& path);
+// The same from text (tests, fuzzing); `name` stands for the file in messages and resolves
+// relative mesh paths against its folder.
+SceneSpec ParseSceneSpec(const std::string& yaml_text, const std::filesystem::path& name);
+// The spec as it produced a dataset: its YAML with the seed and frame count in force.
+std::string ResolvedSpecYaml(const SceneSpec& spec);
+
+}  // namespace berrysynth::scene

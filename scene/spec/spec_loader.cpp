@@ -1,0 +1,382 @@
+// The only reader of YAML scene specs. Every value is checked here, at load time, with the
+// location it came from, so that nothing after this file ever sees an invalid spec.
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "scene/spec/scene_spec.h"
+
+namespace berrysynth::scene {
+namespace {
+
+int EditDistance(const std::string& a, const std::string& b) {
+    std::vector<int> row(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
+    for (size_t i = 1; i <= a.size(); ++i) {
+        int diagonal = row[0];
+        row[0] = static_cast<int>(i);
+        for (size_t j = 1; j <= b.size(); ++j) {
+            const int up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+            diagonal = up;
+        }
+    }
+    return row[b.size()];
+}
+
+std::string Closest(const std::string& key, const std::vector<std::string>& allowed) {
+    std::string best;
+    int best_distance = 1 << 30;
+    for (const std::string& candidate : allowed) {
+        const int d = EditDistance(key, candidate);
+        if (d < best_distance) best_distance = d, best = candidate;
+    }
+    return best_distance <= std::max<int>(2, key.size() / 3) ? best : "";
+}
+
+std::string JoinKeys(const std::vector<std::string>& keys) {
+    std::string out;
+    for (const std::string& k : keys) out += (out.empty() ? "" : ", ") + k;
+    return out;
+}
+
+// Reads one spec file, turning yaml-cpp's nodes into typed values with locations.
+class Reader {
+public:
+    explicit Reader(std::filesystem::path file) : file_(std::move(file)) {}
+
+    FileLoc Loc(const YAML::Node& node) const {
+        const YAML::Mark m = node.Mark();
+        return {file_.string(), m.line + 1, m.column + 1};
+    }
+
+    [[noreturn]] void Fail(const YAML::Node& node, const std::string& message) const {
+        ThrowAt(Loc(node), message);
+    }
+
+    // Checks that `node` is a map whose keys are all in `allowed`.
+    void ExpectMap(const YAML::Node& node, const std::string& what,
+                   const std::vector<std::string>& allowed) const {
+        if (!node.IsMap()) Fail(node, what + " must be a map with keys: " + JoinKeys(allowed));
+        for (const auto& entry : node) {
+            const std::string key = entry.first.as<std::string>();
+            if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+            const std::string hint = Closest(key, allowed);
+            Fail(entry.first, "unknown key '" + key + "' in " + what +
+                                  (hint.empty() ? " (valid keys: " + JoinKeys(allowed) + ")"
+                                                : " (did you mean '" + hint + "'?)"));
+        }
+    }
+
+    double Number(const YAML::Node& node, const std::string& what) const {
+        if (!node.IsScalar()) Fail(node, what + " must be a number");
+        double value;
+        try {
+            value = node.as<double>();
+        } catch (const YAML::Exception&) {
+            Fail(node, what + " must be a number, not '" + node.Scalar() + "'");
+        }
+        if (!std::isfinite(value)) Fail(node, what + " must be a finite number, not " + node.Scalar());
+        return value;
+    }
+
+    double Number(const YAML::Node& node, const std::string& what, double lo, double hi) const {
+        const double value = Number(node, what);
+        if (value < lo || value > hi) {
+            Fail(node, what + " must lie in [" + Format(lo) + ", " + Format(hi) + "], not " +
+                           node.Scalar());
+        }
+        return value;
+    }
+
+    int64_t Integer(const YAML::Node& node, const std::string& what, int64_t lo, int64_t hi) const {
+        const double value = Number(node, what);
+        if (value != std::floor(value)) Fail(node, what + " must be a whole number, not " + node.Scalar());
+        if (value < lo || value > hi) {
+            Fail(node, what + " must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                           "], not " + node.Scalar());
+        }
+        return static_cast<int64_t>(value);
+    }
+
+    std::string String(const YAML::Node& node, const std::string& what) const {
+        if (!node.IsScalar()) Fail(node, what + " must be a string");
+        return node.Scalar();
+    }
+
+    Eigen::Vector3d Vector3(const YAML::Node& node, const std::string& what) const {
+        if (!node.IsSequence() || node.size() != 3) Fail(node, what + " must be a list of 3 numbers");
+        return {Number(node[0], what), Number(node[1], what), Number(node[2], what)};
+    }
+
+    // sRGB colour in [0, 1] as the user writes it, returned in linear RGB for the renderer.
+    Eigen::Vector3f Color(const YAML::Node& node, const std::string& what) const {
+        if (!node.IsSequence() || node.size() != 3) {
+            Fail(node, what + " must be a list of 3 sRGB values in [0, 1]");
+        }
+        Eigen::Vector3f linear;
+        for (int i = 0; i < 3; ++i) {
+            const double c = Number(node[i], what, 0, 1);
+            linear[i] = static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+        }
+        return linear;
+    }
+
+    // A constant or one of the distributions of docs/scene-spec.md, within [lo, hi].
+    Scalar Distribution(const YAML::Node& node, const std::string& what, double lo = -1e300,
+                        double hi = 1e300) const {
+        Scalar s;
+        s.loc = Loc(node);
+        if (node.IsScalar()) {
+            s.a = Number(node, what, lo, hi);
+            return s;
+        }
+        ExpectMap(node, what, {"uniform", "normal", "log_uniform", "choice", "weights"});
+        if (node.size() == 0) Fail(node, what + " needs one of uniform, normal, log_uniform, choice");
+        if (node["uniform"] || node["log_uniform"]) {
+            const bool log = static_cast<bool>(node["log_uniform"]);
+            const YAML::Node range = log ? node["log_uniform"] : node["uniform"];
+            const std::string name = log ? "log_uniform" : "uniform";
+            if (!range.IsSequence() || range.size() != 2) Fail(range, what + ": " + name + " must be [low, high]");
+            s.kind = log ? Scalar::Kind::kLogUniform : Scalar::Kind::kUniform;
+            s.a = Number(range[0], what, lo, hi);
+            s.b = Number(range[1], what, lo, hi);
+            if (s.a > s.b) Fail(range, what + ": " + name + " low " + range[0].Scalar() + " is above high " + range[1].Scalar() + "; swap them");
+            if (log && s.a <= 0) Fail(range, what + ": log_uniform bounds must be positive");
+        } else if (node["normal"]) {
+            const YAML::Node n = node["normal"];
+            ExpectMap(n, what + ".normal", {"mean", "std", "min", "max"});
+            if (!n["mean"] || !n["std"]) Fail(n, what + ": normal needs mean and std");
+            s.kind = Scalar::Kind::kNormal;
+            s.a = Number(n["mean"], what + ".normal.mean");
+            s.b = Number(n["std"], what + ".normal.std", 0, 1e300);
+            s.min = n["min"] ? Number(n["min"], what + ".normal.min", lo, hi) : std::max(lo, -1e300);
+            s.max = n["max"] ? Number(n["max"], what + ".normal.max", lo, hi) : std::min(hi, 1e300);
+            if (s.min > s.max) Fail(n, what + ": normal min is above max; swap them");
+            if (lo > -1e300 && !n["min"] && s.a - 3 * s.b < lo) Fail(n, what + ": normal can fall below " + Format(lo) + "; add min: " + Format(lo));
+            if (hi < 1e300 && !n["max"] && s.a + 3 * s.b > hi) Fail(n, what + ": normal can rise above " + Format(hi) + "; add max: " + Format(hi));
+            if (s.a + 3 * s.b < s.min || s.a - 3 * s.b > s.max) Fail(n, what + ": normal mean lies more than 3 std outside [min, max]");
+        } else if (node["choice"]) {
+            const YAML::Node c = node["choice"];
+            if (!c.IsSequence() || c.size() == 0) Fail(c, what + ": choice must be a non-empty list");
+            s.kind = Scalar::Kind::kChoice;
+            for (const auto& v : c) s.choices.push_back(Number(v, what, lo, hi));
+            if (const YAML::Node w = node["weights"]) {
+                if (!w.IsSequence() || w.size() != c.size()) Fail(w, what + ": weights must list one number per choice");
+                for (const auto& v : w) s.weights.push_back(Number(v, what + " weight", 0, 1e300));
+                if (std::all_of(s.weights.begin(), s.weights.end(), [](double x) { return x == 0; })) Fail(w, what + ": weights must not all be zero");
+            }
+        } else {
+            Fail(node, what + ": weights belong to a choice");
+        }
+        return s;
+    }
+
+    Vec3Spec Vector3Distribution(const YAML::Node& node, const std::string& what) const {
+        if (!node.IsSequence() || node.size() != 3) {
+            Fail(node, what + " must be a list of 3 numbers or distributions");
+        }
+        return {Distribution(node[0], what), Distribution(node[1], what), Distribution(node[2], what)};
+    }
+
+    const std::filesystem::path& file() const { return file_; }
+
+private:
+    static std::string Format(double v) {
+        std::ostringstream s;
+        s << v;
+        return s.str();
+    }
+
+    std::filesystem::path file_;
+};
+
+// A key that must be present.
+YAML::Node Required(const Reader& r, const YAML::Node& map, const std::string& key,
+                    const std::string& what) {
+    const YAML::Node node = map[key];
+    if (!node) r.Fail(map, what + " needs '" + key + "'");
+    return node;
+}
+
+CameraIntrinsics ReadIntrinsics(const Reader& r, const YAML::Node& node) {
+    r.ExpectMap(node, "camera.intrinsics",
+                {"width", "height", "fx", "fy", "cx", "cy", "distortion_model", "distortion_coeffs"});
+    CameraIntrinsics k;
+    k.name = "custom";
+    k.width = static_cast<int>(r.Integer(Required(r, node, "width", "camera.intrinsics"), "camera.intrinsics.width", 1, 16384));
+    k.height = static_cast<int>(r.Integer(Required(r, node, "height", "camera.intrinsics"), "camera.intrinsics.height", 1, 16384));
+    k.fx = r.Number(Required(r, node, "fx", "camera.intrinsics"), "camera.intrinsics.fx");
+    k.fy = r.Number(Required(r, node, "fy", "camera.intrinsics"), "camera.intrinsics.fy");
+    if (k.fx <= 0) r.Fail(node["fx"], "camera.intrinsics.fx must be a positive focal length in pixels");
+    if (k.fy <= 0) r.Fail(node["fy"], "camera.intrinsics.fy must be a positive focal length in pixels");
+    k.cx = node["cx"] ? r.Number(node["cx"], "camera.intrinsics.cx") : (k.width - 1) / 2.0;
+    k.cy = node["cy"] ? r.Number(node["cy"], "camera.intrinsics.cy") : (k.height - 1) / 2.0;
+    if (k.cx < -0.5 || k.cx > k.width - 0.5) {
+        r.Fail(node["cx"], "camera.intrinsics.cx lies outside the image [-0.5, " + std::to_string(k.width) + " - 0.5]; a centred principal point is (width - 1) / 2");
+    }
+    if (k.cy < -0.5 || k.cy > k.height - 0.5) {
+        r.Fail(node["cy"], "camera.intrinsics.cy lies outside the image [-0.5, " + std::to_string(k.height) + " - 0.5]; a centred principal point is (height - 1) / 2");
+    }
+    if (const YAML::Node m = node["distortion_model"]) {
+        const auto model = ParseDistortionModel(r.String(m, "camera.intrinsics.distortion_model"));
+        if (!model) r.Fail(m, "unknown distortion_model '" + m.Scalar() + "' (valid: none, brown_conrady, inverse_brown_conrady)");
+        k.distortion = *model;
+    }
+    if (const YAML::Node c = node["distortion_coeffs"]) {
+        if (!c.IsSequence() || c.size() != 5) r.Fail(c, "camera.intrinsics.distortion_coeffs must be 5 numbers [k1, k2, p1, p2, k3]");
+        for (int i = 0; i < 5; ++i) k.coeffs[i] = r.Number(c[i], "camera.intrinsics.distortion_coeffs");
+    }
+    return k;
+}
+
+CameraSpec ReadCamera(const Reader& r, const YAML::Node& node) {
+    r.ExpectMap(node, "camera", {"intrinsics", "look_at"});
+    CameraSpec c;
+    c.loc = r.Loc(node);
+    c.intrinsics = ReadIntrinsics(r, Required(r, node, "intrinsics", "camera"));
+    const YAML::Node look = Required(r, node, "look_at", "camera");
+    r.ExpectMap(look, "camera.look_at", {"eye", "target", "up"});
+    c.look_at.loc = r.Loc(look);
+    c.look_at.eye = r.Vector3Distribution(Required(r, look, "eye", "camera.look_at"), "camera.look_at.eye");
+    c.look_at.target = r.Vector3Distribution(Required(r, look, "target", "camera.look_at"), "camera.look_at.target");
+    if (look["up"]) {
+        c.look_at.up = r.Vector3(look["up"], "camera.look_at.up");
+        if (c.look_at.up.norm() < 1e-9) r.Fail(look["up"], "camera.look_at.up must not be zero");
+    }
+    return c;
+}
+
+BackgroundSpec ReadBackground(const Reader& r, const YAML::Node& node) {
+    r.ExpectMap(node, "background", {"color", "ground"});
+    BackgroundSpec b;
+    b.loc = r.Loc(node);
+    if (node["color"]) b.color = r.Color(node["color"], "background.color");
+    if (const YAML::Node g = node["ground"]) {
+        r.ExpectMap(g, "background.ground", {"color", "height_m", "size_m"});
+        b.ground_color = g["color"] ? r.Color(g["color"], "background.ground.color")
+                                    : Eigen::Vector3f(0.12f, 0.08f, 0.05f);
+        if (g["height_m"]) b.ground_height_m = r.Number(g["height_m"], "background.ground.height_m");
+        if (g["size_m"]) b.ground_size_m = r.Number(g["size_m"], "background.ground.size_m", 1e-3, 1e4);
+    }
+    return b;
+}
+
+AmbientSpec ReadAmbient(const Reader& r, const YAML::Node& node) {
+    r.ExpectMap(node, "ambient", {"sky", "ground", "intensity"});
+    AmbientSpec a;
+    if (node["sky"]) a.sky = r.Color(node["sky"], "ambient.sky");
+    if (node["ground"]) a.ground = r.Color(node["ground"], "ambient.ground");
+    if (node["intensity"]) a.intensity = r.Distribution(node["intensity"], "ambient.intensity", 0, 1e3);
+    return a;
+}
+
+LightSpec ReadLight(const Reader& r, const YAML::Node& node) {
+    r.ExpectMap(node, "lights[]", {"type", "direction", "position", "color", "intensity"});
+    LightSpec l;
+    l.loc = r.Loc(node);
+    const std::string type = r.String(Required(r, node, "type", "a light"), "lights[].type");
+    if (type == "directional") {
+        l.type = LightSpec::Type::kDirectional;
+        l.direction = r.Vector3Distribution(Required(r, node, "direction", "a directional light"), "lights[].direction");
+        if (node["position"]) r.Fail(node["position"], "a directional light has a direction, not a position");
+    } else if (type == "point") {
+        l.type = LightSpec::Type::kPoint;
+        l.position = r.Vector3Distribution(Required(r, node, "position", "a point light"), "lights[].position");
+        if (node["direction"]) r.Fail(node["direction"], "a point light has a position, not a direction");
+    } else {
+        r.Fail(node["type"], "unknown light type '" + type + "' (valid: directional, point)");
+    }
+    if (node["color"]) l.color = r.Color(node["color"], "lights[].color");
+    l.intensity = node["intensity"] ? r.Distribution(node["intensity"], "lights[].intensity", 0, 1e6)
+                                    : Scalar::Constant(1.0, l.loc);
+    return l;
+}
+
+FruitSpec ReadFruit(const Reader& r, const YAML::Node& node) {
+    r.ExpectMap(node, "fruit[]", {"mesh", "stem", "tip", "scale", "position", "direction", "spin_deg"});
+    FruitSpec f;
+    f.loc = r.Loc(node);
+    const YAML::Node mesh = Required(r, node, "mesh", "a fruit");
+    f.mesh_as_written = r.String(mesh, "fruit[].mesh");
+    f.mesh = r.file().parent_path() / f.mesh_as_written;
+    if (!std::filesystem::is_regular_file(f.mesh)) {
+        r.Fail(mesh, "mesh file '" + f.mesh_as_written + "' not found (looked for " + f.mesh.string() + "; paths are relative to the spec's folder)");
+    }
+    f.stem = r.Vector3(Required(r, node, "stem", "a fruit"), "fruit[].stem");
+    f.tip = r.Vector3(Required(r, node, "tip", "a fruit"), "fruit[].tip");
+    if ((f.tip - f.stem).norm() < 1e-9) r.Fail(node["tip"], "fruit[].tip must differ from fruit[].stem: they define the fruit's axis");
+    if (node["scale"]) f.scale = r.Number(node["scale"], "fruit[].scale", 1e-6, 1e6);
+    if (f.scale <= 0) r.Fail(node["scale"], "fruit[].scale must be positive");
+    f.position = r.Vector3Distribution(Required(r, node, "position", "a fruit"), "fruit[].position");
+    f.direction = node["direction"] ? r.Vector3Distribution(node["direction"], "fruit[].direction")
+                                    : Vec3Spec{Scalar::Constant(0), Scalar::Constant(0), Scalar::Constant(-1)};
+    if (node["spin_deg"]) f.spin_deg = r.Distribution(node["spin_deg"], "fruit[].spin_deg");
+    return f;
+}
+
+}  // namespace
+
+SceneSpec ParseSceneSpec(const std::string& yaml_text, const std::filesystem::path& name) {
+    Reader r(name);
+    YAML::Node root;
+    try {
+        root = YAML::Load(yaml_text);
+    } catch (const YAML::ParserException& e) {
+        ThrowAt({name.string(), e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg);
+    }
+    if (!root || root.IsNull()) ThrowAt({name.string(), 1, 1}, "the spec is empty; see docs/scene-spec.md");
+    r.ExpectMap(root, "the spec", {"seed", "frames", "camera", "background", "ambient", "lights", "fruit", "output"});
+
+    SceneSpec spec;
+    spec.file = name;
+    spec.source_yaml = yaml_text;
+    if (root["seed"]) spec.seed = static_cast<uint64_t>(r.Integer(root["seed"], "seed", 0, (int64_t{1} << 53)));
+    if (root["frames"]) spec.frames = r.Integer(root["frames"], "frames", 1, 100'000'000);
+    spec.camera = ReadCamera(r, Required(r, root, "camera", "the spec"));
+    if (root["background"]) spec.background = ReadBackground(r, root["background"]);
+    if (root["ambient"]) spec.ambient = ReadAmbient(r, root["ambient"]);
+    if (const YAML::Node lights = root["lights"]) {
+        if (!lights.IsSequence()) r.Fail(lights, "lights must be a list");
+        for (const auto& l : lights) spec.lights.push_back(ReadLight(r, l));
+    }
+    const YAML::Node fruit = Required(r, root, "fruit", "the spec");
+    if (!fruit.IsSequence()) r.Fail(fruit, "fruit must be a list of fruit instances");
+    if (fruit.size() == 0) r.Fail(fruit, "fruit is empty: a dataset needs at least one fruit to annotate");
+    for (const auto& f : fruit) spec.fruit.push_back(ReadFruit(r, f));
+    if (const YAML::Node out = root["output"]) {
+        r.ExpectMap(out, "output", {"image_format", "jpeg_quality"});
+        if (out["image_format"]) {
+            spec.output.image_format = r.String(out["image_format"], "output.image_format");
+            if (spec.output.image_format != "png" && spec.output.image_format != "jpg") {
+                r.Fail(out["image_format"], "output.image_format must be png or jpg");
+            }
+        }
+        if (out["jpeg_quality"]) spec.output.jpeg_quality = static_cast<int>(r.Integer(out["jpeg_quality"], "output.jpeg_quality", 1, 100));
+    }
+    return spec;
+}
+
+std::string ResolvedSpecYaml(const SceneSpec& spec) {
+    YAML::Node root = YAML::Load(spec.source_yaml);
+    root["seed"] = spec.seed;
+    root["frames"] = spec.frames;
+    YAML::Emitter out;
+    out << root;
+    return std::string("# Resolved by berrysynth from ") + spec.file.filename().string() + "\n" + out.c_str() + "\n";
+}
+
+SceneSpec LoadSceneSpec(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) ThrowBadInput(path.string() + ": cannot read the spec file (does it exist?)");
+    std::stringstream text;
+    text << in.rdbuf();
+    return ParseSceneSpec(text.str(), path);
+}
+
+}  // namespace berrysynth::scene

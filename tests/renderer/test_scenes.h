@@ -1,0 +1,17 @@
+// Frames built in code for the renderer tests, with analytic answers.
+#pragma once
+
+#include <memory>
+
+#include "scene/frame.h"
+
+namespace berrysynth::testing {
+
+// A UV sphere of `radius` (metres) whose -Z pole is a vertex, `rings` x `segments` quads.
+std::shared_ptr<const scene::Asset> SphereAsset(double radius, int rings, int segments, uint32_t id);
+
+// A camera at the world origin looking along +Z (world = camera frame), odd image size so
+// that the optical axis runs through the centre of pixel (cx, cy).
+scene::FrameDescription AxisFrame(int width = 321, int height = 241, double f = 300);
+
+}  // namespace berrysynth::testing
