@@ -36,6 +36,7 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(Threads REQUIRED)
+find_package(Torch REQUIRED)
 
 include_directories(${CMAKE_SOURCE_DIR})
 add_compile_definitions(BERRYSYNTH_VERSION="${PROJECT_VERSION}")
@@ -43,6 +44,7 @@ add_compile_definitions(BERRYSYNTH_VERSION="${PROJECT_VERSION}")
 add_subdirectory(scene)
 add_subdirectory(renderer)
 add_subdirectory(exporters)
+#add_subdirectory(estimator)  # enabled by the estimator work
 add_subdirectory(tools)
 
 enable_testing()

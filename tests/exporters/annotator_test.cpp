@@ -1,0 +1,77 @@
+#include "exporters/annotator.h"
+
+#include <gtest/gtest.h>
+
+#include "renderer/renderer.h"
+#include "tests/renderer/test_scenes.h"
+
+namespace berrysynth::exporters {
+namespace {
+
+TEST(AnnotatorTest, KeypointsAndVectorFollowThePinholeFormula) {
+    scene::FrameDescription frame = testing::AxisFrame(640, 480, 610);
+    frame.camera.cx = 300.25;
+    frame.camera.cy = 250.75;
+    // A sphere "fruit" whose model axis (-Z pole to +Z pole) is turned to point right-down-away.
+    scene::Instance inst;
+    inst.asset = testing::SphereAsset(0.02, 24, 32, 1);
+    const Eigen::Vector3d axis = Eigen::Vector3d(0.6, 0.3, 0.5).normalized();
+    inst.world_from_object.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
+    inst.world_from_object.translation() = Eigen::Vector3d(0.03, -0.02, 0.45);
+    inst.instance_id = 5;
+    frame.instances.push_back(inst);
+
+    renderer::Renderer renderer(1);
+    const renderer::RenderedFrame out = renderer.Render(frame);
+    const FrameRecord record = Annotate(frame, out, QuantiseDepth(out.depth_m, kDepthUnitM));
+    ASSERT_EQ(record.annotations.size(), 1u);
+    const AnnotationRecord& a = record.annotations[0];
+    EXPECT_EQ(a.id, 1);
+    EXPECT_EQ(a.instance_id, 5);
+    const Eigen::Vector3d stem = inst.world_from_object.translation() - 0.02 * axis;
+    const Eigen::Vector3d tip = inst.world_from_object.translation() + 0.02 * axis;
+    const auto pinhole = [&](const Eigen::Vector3d& p) {
+        return Eigen::Vector2d(610 * p.x() / p.z() + 300.25, 610 * p.y() / p.z() + 250.75);
+    };
+    EXPECT_NEAR(a.keypoints[0].u, pinhole(stem).x(), 0.5);
+    EXPECT_NEAR(a.keypoints[0].v, pinhole(stem).y(), 0.5);
+    EXPECT_NEAR(a.keypoints[1].u, pinhole(tip).x(), 0.5);
+    EXPECT_NEAR(a.keypoints[1].v, pinhole(tip).y(), 0.5);
+    EXPECT_EQ(a.keypoints[0].visibility, 2);  // the stem pole faces the camera
+    EXPECT_EQ(a.keypoints[1].visibility, 1);  // the tip pole is behind the sphere
+    ASSERT_TRUE(a.fruit.has_value());
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(a.fruit->stem_to_tip[i], axis[i], 1e-6);
+        EXPECT_NEAR(a.fruit->cam_R_m2c[3 * i + 2], axis[i], 1e-6);  // third column
+    }
+    EXPECT_NEAR(a.fruit->azimuth_deg, std::atan2(axis.x(), -axis.z()) * 180 / M_PI, 1e-9);
+    EXPECT_NEAR(a.fruit->elevation_deg, std::asin(-axis.y()) * 180 / M_PI, 1e-9);
+    EXPECT_NEAR(a.fruit->cam_t_m2c[2], 450.0, 1e-6);
+    EXPECT_GT(a.area, 1000);
+    EXPECT_DOUBLE_EQ(a.visib_fract, 1.0);
+    EXPECT_EQ(a.bbox, a.bbox_amodal);
+}
+
+TEST(AnnotatorTest, OccludedFruitHasPartialVisibility) {
+    scene::FrameDescription frame = testing::AxisFrame();
+    scene::Instance front, back;
+    front.asset = testing::SphereAsset(0.02, 24, 32, 1);
+    front.world_from_object.translation() = Eigen::Vector3d(-0.015, 0, 0.3);
+    front.instance_id = 1;
+    back.asset = front.asset;
+    back.world_from_object.translation() = Eigen::Vector3d(0.015, 0, 0.4);
+    back.instance_id = 2;
+    frame.instances = {front, back};
+    renderer::Renderer renderer(1);
+    const renderer::RenderedFrame out = renderer.Render(frame);
+    const FrameRecord record = Annotate(frame, out, QuantiseDepth(out.depth_m, kDepthUnitM));
+    ASSERT_EQ(record.annotations.size(), 2u);
+    EXPECT_DOUBLE_EQ(record.annotations[0].visib_fract, 1.0);
+    EXPECT_GT(record.annotations[1].visib_fract, 0.2);
+    EXPECT_LT(record.annotations[1].visib_fract, 0.9);
+    const auto& b = record.annotations[1];
+    EXPECT_LT(b.bbox[2], b.bbox_amodal[2]);  // the visible box is narrower than the silhouette's
+}
+
+}  // namespace
+}  // namespace berrysynth::exporters

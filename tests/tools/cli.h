@@ -1,0 +1,17 @@
+// Runs the real berrysynth binary, as a user would, and captures what it prints.
+#pragma once
+
+#include <string>
+
+namespace berrysynth::testing {
+
+struct CommandResult {
+    int exit_code = -1;
+    std::string output;  // stdout and stderr together
+};
+
+// `args` is appended to the binary's path and run through the shell.
+CommandResult RunBerrysynth(const std::string& args);
+CommandResult RunShell(const std::string& command);
+
+}  // namespace berrysynth::testing

@@ -1,0 +1,82 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "tests/test_paths.h"
+#include "tests/tools/cli.h"
+
+namespace berrysynth::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void Spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+TEST(RenderCliTest, DemoRendersAndEveryLabelValidates) {
+    const fs::path out = ScratchDir() / "demo";
+    const CommandResult render = RunBerrysynth("render scenes/demo.yaml -o '" + out.string() + "' -n 3 -q");
+    ASSERT_EQ(render.exit_code, 0) << render.output;
+    for (const char* f : {"annotations.json", "scene.yaml", "rgb/000000.png", "depth/000002.png", "instances/000001.png"}) {
+        EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+    }
+    const CommandResult validate = RunBerrysynth("validate '" + out.string() + "'");
+    EXPECT_EQ(validate.exit_code, 0) << validate.output;
+    EXPECT_NE(validate.output.find("3 images"), std::string::npos) << validate.output;
+    EXPECT_NE(validate.output.find(" 0 problems"), std::string::npos) << validate.output;
+}
+
+TEST(RenderCliTest, ValidateCatchesABrokenBox) {
+    const fs::path out = ScratchDir() / "demo";
+    ASSERT_EQ(RunBerrysynth("render scenes/demo.yaml -o '" + out.string() + "' -n 1 -q").exit_code, 0);
+    std::string json = Slurp(out / "annotations.json");
+    const size_t at = json.find("\"bbox\": [");
+    ASSERT_NE(at, std::string::npos);
+    const size_t digit = json.find_first_of("0123456789", at);
+    json.insert(digit, "1");  // x -> 1x: the box no longer matches the mask
+    Spit(out / "annotations.json", json);
+    const CommandResult validate = RunBerrysynth("validate '" + out.string() + "'");
+    EXPECT_EQ(validate.exit_code, 4) << validate.output;
+    EXPECT_NE(validate.output.find("annotations.json: id 1: bbox: expected ["), std::string::npos) << validate.output;
+}
+
+TEST(RenderCliTest, RefusesANonEmptyOutputFolder) {
+    const fs::path out = ScratchDir() / "taken";
+    fs::create_directories(out);
+    Spit(out / "notes.txt", "mine");
+    const CommandResult r = RunBerrysynth("render scenes/demo.yaml -o '" + out.string() + "' -n 1 -q");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("already holds files; pass --resume"), std::string::npos) << r.output;
+    const CommandResult forced = RunBerrysynth("render scenes/demo.yaml -o '" + out.string() + "' -n 1 -q --force");
+    EXPECT_EQ(forced.exit_code, 0) << forced.output;
+    EXPECT_EQ(Slurp(out / "notes.txt"), "mine");  // --force replaces only berrysynth's own files
+}
+
+TEST(RenderCliTest, BadSpecExitsTwoAndWritesNothing) {
+    const fs::path dir = ScratchDir();
+    Spit(dir / "bad.yaml", Slurp(SourceDir() / "scenes/demo.yaml") + "\nfovv: 3\n");
+    const fs::path out = dir / "out";
+    const CommandResult r = RunBerrysynth("render '" + (dir / "bad.yaml").string() + "' -o '" + out.string() + "'");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_EQ(r.output.rfind((dir / "bad.yaml").string() + ":", 0), 0u) << r.output;
+    EXPECT_NE(r.output.find("unknown key 'fovv' in the spec"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(RenderCliTest, UsageErrorsExitOne) {
+    EXPECT_EQ(RunBerrysynth("render").exit_code, 1);
+    EXPECT_EQ(RunBerrysynth("frobnicate").exit_code, 1);
+    const CommandResult help = RunBerrysynth("render --help");
+    EXPECT_EQ(help.exit_code, 0);
+    EXPECT_NE(help.output.find("--threads"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace berrysynth::testing

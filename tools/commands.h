@@ -1,0 +1,21 @@
+// Subcommands of the berrysynth executable. Each Add*Command registers one subcommand with its
+// options on `app` and returns what to run when the user chose it; the runner returns the exit
+// code (DESIGN.md) and lets berrysynth::Error propagate to main, which maps it.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace berrysynth::tools {
+
+struct Command {
+    CLI::App* subcommand = nullptr;
+    std::function<int()> run;
+};
+
+int DefaultThreads();
+
+Command AddRenderCommand(CLI::App& app);
+Command AddValidateCommand(CLI::App& app);
+
+}  // namespace berrysynth::tools

@@ -1,0 +1,27 @@
+#include <iostream>
+#include <memory>
+
+#include "exporters/validator.h"
+#include "tools/commands.h"
+
+namespace berrysynth::tools {
+
+Command AddValidateCommand(CLI::App& app) {
+    struct Args {
+        std::string dir;
+        int threads = DefaultThreads();
+    };
+    auto args = std::make_shared<Args>();
+    CLI::App* sub = app.add_subcommand("validate", "Check every label of a dataset against its files (exit 4 on problems)");
+    sub->add_option("dataset", args->dir, "Dataset folder")->required();
+    sub->add_option("--threads", args->threads, "Worker threads")->check(CLI::Range(1, 64));
+    return {sub, [args] {
+                const exporters::ValidationReport report = exporters::ValidateDataset(args->dir, args->threads);
+                for (const exporters::Problem& p : report.problems) std::cout << p.ToString() << "\n";
+                std::cout << "validate: " << report.images << " images, " << report.annotations << " annotations, "
+                          << report.problems.size() << " problems\n";
+                return report.problems.empty() ? 0 : 4;
+            }};
+}
+
+}  // namespace berrysynth::tools
