@@ -44,7 +44,7 @@ add_compile_definitions(BERRYSYNTH_VERSION="${PROJECT_VERSION}")
 add_subdirectory(scene)
 add_subdirectory(renderer)
 add_subdirectory(exporters)
-#add_subdirectory(estimator)  # enabled by the estimator work
+add_subdirectory(estimator)
 add_subdirectory(tools)
 
 enable_testing()

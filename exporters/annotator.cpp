@@ -115,6 +115,7 @@ FrameRecord Annotate(const scene::FrameDescription& frame, const renderer::Rende
         f.length_m = asset.fruit.length_m;
         f.width_m = asset.fruit.width_m;
         f.labels = asset.fruit.labels;
+        f.numbers = asset.fruit.numbers;
         a.fruit = f;
         a.keypoints[0] = MakeKeypoint(frame.camera, stem_cam, inst.instance_id, rendered.instance_ids, depth_units, kDepthUnitM);
         a.keypoints[1] = MakeKeypoint(frame.camera, tip_cam, inst.instance_id, rendered.instance_ids, depth_units, kDepthUnitM);

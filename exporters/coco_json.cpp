@@ -119,6 +119,7 @@ Json AnnotationToJson(const AnnotationRecord& a) {
         j["asset"] = f.asset;
         Json fruit{{"length_m", f.length_m}, {"width_m", f.width_m}};
         for (const auto& [key, value] : f.labels) fruit[key] = value;
+        for (const auto& [key, value] : f.numbers) fruit[key] = value;
         j["fruit"] = fruit;
     }
     return j;
@@ -190,8 +191,13 @@ AnnotationRecord AnnotationFromJson(const In& in) {
         f.width_m = fruit.Get<double>("width_m");
         for (const auto& [key, value] : in.At("fruit").items()) {
             if (key == "length_m" || key == "width_m") continue;
-            if (!value.is_string()) In::Fail(fruit.where() + "." + key + " must be a string");
-            f.labels.emplace_back(key, value.get<std::string>());
+            if (value.is_string()) {
+                f.labels.emplace_back(key, value.get<std::string>());
+            } else if (value.is_number()) {
+                f.numbers.emplace_back(key, value.get<double>());
+            } else {
+                In::Fail(fruit.where() + "." + key + " must be a string or a number");
+            }
         }
         a.fruit = f;
     }

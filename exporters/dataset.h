@@ -36,6 +36,7 @@ struct FruitLabel {
     std::string asset;
     double length_m = 0, width_m = 0;
     std::vector<std::pair<std::string, std::string>> labels;  // more `fruit` keys (shape, ...)
+    std::vector<std::pair<std::string, double>> numbers;      // numeric `fruit` keys
     bool operator==(const FruitLabel&) const = default;
 };
 

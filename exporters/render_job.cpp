@@ -100,8 +100,17 @@ void RunRender(const RenderOptions& options) {
     const scene::AssetLibrary assets(spec);
     renderer::Renderer renderer(options.threads);
 
+    if (options.only_frame && *options.only_frame >= spec.frames) {
+        ThrowBadInput("--frame " + std::to_string(*options.only_frame) + " is past the spec's last frame " + std::to_string(spec.frames - 1));
+    }
+    if (options.shard_count < 1 || options.shard_index < 0 || options.shard_index >= options.shard_count) {
+        ThrowBadInput("--shard K/N needs 0 <= K < N");
+    }
+    // Shard K of N holds frames [K n / N, (K + 1) n / N): contiguous, disjoint, covering.
+    const int64_t first = options.only_frame ? *options.only_frame : spec.frames * options.shard_index / options.shard_count;
+    const int64_t end = options.only_frame ? first + 1 : spec.frames * (options.shard_index + 1) / options.shard_count;
     const std::string resolved = scene::ResolvedSpecYaml(spec);
-    RunManifest manifest{Sha256Hex(resolved), spec.seed, 0, spec.frames, DateCreated()};
+    RunManifest manifest{Sha256Hex(resolved), spec.seed, first, end - first, DateCreated()};
     DatasetWriter writer(options.out, options.mode, manifest, resolved, spec.output.image_format,
                          spec.output.jpeg_quality);
     {
@@ -109,16 +118,16 @@ void RunRender(const RenderOptions& options) {
         WriteQueue queue(writer, writers, static_cast<size_t>(writers) + 1);
         const auto start = std::chrono::steady_clock::now();
         int64_t rendered = 0;
-        for (int64_t i = 0; i < spec.frames && !queue.Failed(); ++i) {
+        for (int64_t i = first; i < end && !queue.Failed(); ++i) {
             if (writer.HasFrame(i)) continue;
             scene::FrameDescription frame = scene::SampleFrame(spec, assets, i);
             renderer::RenderedFrame buffers = renderer.Render(frame);
             queue.Push(std::move(frame), std::move(buffers));
             ++rendered;
-            if (!options.quiet && (rendered % 100 == 0 || i + 1 == spec.frames)) {
+            if (!options.quiet && (rendered % 100 == 0 || i + 1 == end)) {
                 const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-                std::fprintf(stderr, "berrysynth: frame %lld/%lld (%.1f frames/s)\n", static_cast<long long>(i + 1),
-                             static_cast<long long>(spec.frames), rendered / std::max(s, 1e-9));
+                std::fprintf(stderr, "berrysynth: frame %lld of [%lld, %lld) (%.1f frames/s)\n", static_cast<long long>(i),
+                             static_cast<long long>(first), static_cast<long long>(end), rendered / std::max(s, 1e-9));
             }
         }
         queue.Close();

@@ -15,6 +15,9 @@ struct RenderOptions {
     std::filesystem::path out;
     std::optional<int64_t> frames;  // overrides the spec's `frames`
     std::optional<uint64_t> seed;   // overrides the spec's `seed`
+    std::optional<int64_t> only_frame;  // render just this frame of the spec (--frame)
+    int shard_index = 0;                // render the shard_index-th of shard_count contiguous
+    int shard_count = 1;                // blocks of frames (--shard K/N); ids stay global
     int threads = 2;
     OutputMode mode = OutputMode::kNew;
     bool quiet = false;

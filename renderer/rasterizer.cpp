@@ -5,9 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <unordered_map>
 
+#include "renderer/asset_cache.h"
 #include "renderer/gl_context.h"
+#include "scene/color.h"
 #include "scene/error.h"
 
 namespace berrysynth::renderer {
@@ -169,10 +170,14 @@ struct Rasterizer::Impl {
     GLuint fbo = 0;
     GLuint renderbuffers[3] = {};  // colour, z, depth-stencil
     int width = 0, height = 0;
-    std::unordered_map<uint32_t, GpuMesh> meshes;  // by asset id
+    AssetCache<GpuMesh> meshes;  // by asset id
     cv::Mat rgba;
 
-    explicit Impl(GlContext& c) : context(c), gl(c) {}
+    explicit Impl(GlContext& c)
+        : context(c), gl(c), meshes([this](GpuMesh& m) {
+              gl.DeleteBuffers(4, m.buffers);
+              gl.DeleteVertexArrays(1, &m.vao);
+          }) {}
 
     void CheckGl(const char* what) {
         const GLenum e = gl.GetError();
@@ -235,10 +240,9 @@ struct Rasterizer::Impl {
         CheckGl("framebuffer setup");
     }
 
-    const GpuMesh& Upload(const scene::Asset& asset) {
-        auto it = meshes.find(asset.id);
-        if (it != meshes.end()) return it->second;
-        const scene::Mesh& m = asset.mesh;
+    const GpuMesh& Upload(const scene::Asset& asset) { return meshes.Get(asset.id, [&] { return MakeGpuMesh(asset.mesh); }); }
+
+    GpuMesh MakeGpuMesh(const scene::Mesh& m) {
         GpuMesh g;
         g.material = m.material;
         g.index_count = static_cast<GLsizei>(3 * m.triangles.size());
@@ -256,7 +260,7 @@ struct Rasterizer::Impl {
         gl.NamedBufferStorage(g.buffers[3], m.triangles.size() * sizeof(Eigen::Vector3i), m.triangles.data(), 0);
         gl.VertexArrayElementBuffer(g.vao, g.buffers[3]);
         CheckGl("mesh upload");
-        return meshes.emplace(asset.id, g).first->second;
+        return g;
     }
 };
 
@@ -266,10 +270,6 @@ Rasterizer::Rasterizer(GlContext& context) : impl_(std::make_unique<Impl>(contex
 
 Rasterizer::~Rasterizer() {
     Gl& gl = impl_->gl;
-    for (auto& [id, m] : impl_->meshes) {
-        gl.DeleteBuffers(4, m.buffers);
-        gl.DeleteVertexArrays(1, &m.vao);
-    }
     if (impl_->fbo) {
         gl.DeleteFramebuffers(1, &impl_->fbo);
         gl.DeleteRenderbuffers(3, impl_->renderbuffers);
@@ -346,6 +346,7 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
         gl.DrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
     }
     r.CheckGl("draw");
+    r.meshes.EndFrame();
 
     gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
     r.rgba.create(k.height, k.width, CV_8UC4);
@@ -357,10 +358,7 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
     r.CheckGl("read back");
     color_bgr.create(k.height, k.width, CV_8UC3);
     // Background pixels (depth 0) get the sky colour; the rest swap RGBA to BGR.
-    const auto to_srgb8 = [](float c) {
-        const float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
-        return static_cast<uint8_t>(std::lround(std::clamp(s, 0.0f, 1.0f) * 255));
-    };
+    const auto to_srgb8 = [](float c) { return static_cast<uint8_t>(std::lround(scene::LinearToSrgb(c) * 255)); };
     const Eigen::Vector3f& bg = frame.background;
     const cv::Vec3b sky(to_srgb8(bg.z()), to_srgb8(bg.y()), to_srgb8(bg.x()));
     for (int y = 0; y < k.height; ++y) {

@@ -7,8 +7,8 @@
 #include <mutex>
 #include <string>
 #include <thread>
-#include <unordered_map>
 
+#include "renderer/asset_cache.h"
 #include "scene/error.h"
 
 namespace berrysynth::renderer {
@@ -41,8 +41,10 @@ void ParallelRows(int rows, int threads, const Body& body) {
 struct RayCaster::Impl {
     int threads;
     std::string last_error;
+    // Declared before the scenes so that it is released after them.
+    std::unique_ptr<RTCDeviceTy, void (*)(RTCDevice)> device_owner{nullptr, rtcReleaseDevice};
     RTCDevice device = nullptr;
-    std::unordered_map<uint32_t, RTCScene> blas;  // one bottom-level scene per asset id
+    AssetCache<RTCScene> blas{[](RTCScene& s) { rtcReleaseScene(s); }};  // bottom level, by asset id
     RTCScene top = nullptr;
 
     void Check(const char* what) {
@@ -53,10 +55,9 @@ struct RayCaster::Impl {
         }
     }
 
-    RTCScene AssetScene(const scene::Asset& asset) {
-        auto it = blas.find(asset.id);
-        if (it != blas.end()) return it->second;
-        const scene::Mesh& m = asset.mesh;
+    RTCScene AssetScene(const scene::Asset& asset) { return blas.Get(asset.id, [&] { return BuildScene(asset.mesh); }); }
+
+    RTCScene BuildScene(const scene::Mesh& m) {
         RTCScene s = rtcNewScene(device);
         rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_HIGH);
         RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -71,7 +72,7 @@ struct RayCaster::Impl {
         rtcReleaseGeometry(g);
         rtcCommitScene(s);
         Check("building the BVH of a mesh");
-        return blas.emplace(asset.id, s).first->second;
+        return s;
     }
 };
 
@@ -80,17 +81,17 @@ RayCaster::RayCaster(int threads) : impl_(std::make_unique<Impl>()) {
     const std::string config = "threads=" + std::to_string(impl_->threads);
     impl_->device = rtcNewDevice(config.c_str());
     if (impl_->device == nullptr) ThrowIo("Embree could not create a device");
+    impl_->device_owner.reset(impl_->device);
     rtcSetDeviceErrorFunction(impl_->device, OnEmbreeError, &impl_->last_error);
 }
 
 RayCaster::~RayCaster() {
     if (impl_->top) rtcReleaseScene(impl_->top);
-    for (auto& [id, s] : impl_->blas) rtcReleaseScene(s);
-    rtcReleaseDevice(impl_->device);
 }
 
 void RayCaster::Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m) {
     Impl& r = *impl_;
+    r.blas.EndFrame();  // releases the BVHs that the previous frame did not use
     if (r.top) rtcReleaseScene(r.top);
     r.top = rtcNewScene(r.device);
     const Eigen::Isometry3d camera_from_world = frame.world_from_camera.inverse();

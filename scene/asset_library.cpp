@@ -1,11 +1,15 @@
 #include "scene/asset_library.h"
 
-#include <Eigen/Geometry>
+#include <cstdio>
+#include <cstring>
 
 #include "scene/mesh_loader.h"
+#include "scene/rng.h"
 
 namespace berrysynth::scene {
 namespace {
+
+constexpr size_t kProceduralCacheSize = 64;
 
 Mesh GroundQuad(const BackgroundSpec& bg) {
     const float h = static_cast<float>(bg.ground_size_m / 2);
@@ -19,19 +23,54 @@ Mesh GroundQuad(const BackgroundSpec& bg) {
     return m;
 }
 
+void Transform(Mesh& mesh, const Eigen::Isometry3f& t) {
+    for (Eigen::Vector3f& p : mesh.positions) p = t * p;
+    for (Eigen::Vector3f& n : mesh.normals) n = t.linear() * n;
+}
+
+// Every field of the parameters, so equal berries share one cache entry and one name.
+uint64_t HashParams(const StrawberryParams& p) {
+    const double fields[] = {static_cast<double>(p.shape), p.width_m, p.length_to_width, p.widest_point,
+                             p.tip_exponent, p.shoulder_exponent, p.shoulder_plateau, p.calyx_cavity,
+                             p.neck_band, p.ellipticity, p.lobe_amplitude, p.bend, p.noise_amplitude,
+                             static_cast<double>(p.achene_count), static_cast<double>(p.achene_insertion),
+                             static_cast<double>(p.sepal_count), static_cast<double>(p.sepal_attitude),
+                             p.calyx_ratio, p.ripeness, p.peduncle_length_m, p.peduncle_radius_m, p.lod};
+    uint64_t h = SplitMix64(p.seed);
+    for (double f : fields) {
+        uint64_t bits;
+        std::memcpy(&bits, &f, sizeof bits);
+        h = SplitMix64(h ^ bits);
+    }
+    return h;
+}
+
 }  // namespace
 
-Asset MakeFruitAsset(Mesh mesh, const Eigen::Vector3f& stem, const Eigen::Vector3f& tip,
-                     std::string name) {
-    const Eigen::Quaternionf to_model = Eigen::Quaternionf::FromTwoVectors(tip - stem, Eigen::Vector3f::UnitZ());
-    for (Eigen::Vector3f& p : mesh.positions) p = to_model * p;
-    for (Eigen::Vector3f& n : mesh.normals) n = to_model * n;
-    const Eigen::Vector3f centre = ComputeBounds(mesh).Centre();
-    for (Eigen::Vector3f& p : mesh.positions) p -= centre;
+uint32_t NextAssetId() {
+    static std::atomic<uint32_t> next{1};
+    return next++;
+}
 
+Eigen::Isometry3f FruitModelFromMesh(const Mesh& mesh, const Eigen::Vector3f& stem, const Eigen::Vector3f& tip) {
+    Eigen::Isometry3f t = Eigen::Isometry3f::Identity();
+    t.linear() = Eigen::Quaternionf::FromTwoVectors(tip - stem, Eigen::Vector3f::UnitZ()).toRotationMatrix();
+    Bounds b{t * mesh.positions[0], t * mesh.positions[0]};
+    for (const Eigen::Vector3f& p : mesh.positions) {
+        b.min = b.min.cwiseMin(t * p);
+        b.max = b.max.cwiseMax(t * p);
+    }
+    t.pretranslate(-b.Centre());
+    return t;
+}
+
+Asset MakeFruitAsset(Mesh mesh, const Eigen::Vector3f& stem, const Eigen::Vector3f& tip, std::string name) {
+    const Eigen::Isometry3f model_from_mesh = FruitModelFromMesh(mesh, stem, tip);
+    Transform(mesh, model_from_mesh);
     Asset a;
+    a.id = NextAssetId();
     a.name = std::move(name);
-    a.axis = FruitAxis{to_model * stem - centre, to_model * tip - centre};
+    a.axis = FruitAxis{model_from_mesh * stem, model_from_mesh * tip};
     a.fruit.length_m = (tip - stem).norm();
     const Eigen::Vector3f size = ComputeBounds(mesh).Size();
     a.fruit.width_m = std::max(size.x(), size.y());
@@ -42,29 +81,69 @@ Asset MakeFruitAsset(Mesh mesh, const Eigen::Vector3f& stem, const Eigen::Vector
 AssetLibrary::AssetLibrary(const SceneSpec& spec) {
     // One load per distinct (file, scale, axis): demo specs repeat a mesh many times.
     std::map<std::string, std::shared_ptr<const Asset>> loaded;
-    uint32_t next_id = 1;
     for (const FruitSpec& f : spec.fruit) {
-        const std::string key = f.mesh.string() + "|" + std::to_string(f.scale) + "|" +
-                                std::to_string(f.stem.x()) + "," + std::to_string(f.stem.y()) + "," + std::to_string(f.stem.z()) + "|" +
-                                std::to_string(f.tip.x()) + "," + std::to_string(f.tip.y()) + "," + std::to_string(f.tip.z());
-        auto& slot = loaded[key];
+        if (f.procedural) {
+            mesh_fruit_.push_back(nullptr);
+            continue;
+        }
+        char key[512];
+        std::snprintf(key, sizeof key, "|%.17g|%.17g,%.17g,%.17g|%.17g,%.17g,%.17g", f.scale, f.stem.x(), f.stem.y(),
+                      f.stem.z(), f.tip.x(), f.tip.y(), f.tip.z());
+        auto& slot = loaded[f.mesh.string() + key];
         if (!slot) {
             Mesh mesh = LoadMesh(f.mesh, f.loc);
             const float s = static_cast<float>(f.scale);
             for (Eigen::Vector3f& p : mesh.positions) p *= s;
-            Asset a = MakeFruitAsset(std::move(mesh), f.stem.cast<float>() * s, f.tip.cast<float>() * s, f.mesh_as_written);
-            a.id = next_id++;
-            slot = std::make_shared<const Asset>(std::move(a));
+            slot = std::make_shared<const Asset>(MakeFruitAsset(std::move(mesh), f.stem.cast<float>() * s, f.tip.cast<float>() * s, f.mesh_as_written));
         }
-        fruit_.push_back(slot);
+        mesh_fruit_.push_back(slot);
     }
     if (spec.background.ground_color) {
         Asset g;
-        g.id = next_id++;
+        g.id = NextAssetId();
         g.name = "ground";
         g.mesh = GroundQuad(spec.background);
         ground_ = std::make_shared<const Asset>(std::move(g));
     }
+}
+
+ProceduralFruit AssetLibrary::Procedural(const StrawberryParams& params) const {
+    const uint64_t hash = HashParams(params);
+    {
+        std::lock_guard lock(mutex_);
+        for (auto it = cache_.begin(); it != cache_.end(); ++it) {
+            if (it->first != hash) continue;
+            cache_.splice(cache_.begin(), cache_, it);
+            return it->second;
+        }
+    }
+    Strawberry berry = GenerateStrawberry(params);
+    char name[64];
+    std::snprintf(name, sizeof name, "procedural:%016llx", static_cast<unsigned long long>(hash));
+    const Eigen::Isometry3f model_from_mesh = FruitModelFromMesh(berry.fruit, berry.stem, berry.tip);
+    ProceduralFruit out;
+    Asset fruit = MakeFruitAsset(std::move(berry.fruit), berry.stem, berry.tip, name);
+    fruit.fruit.labels = {{"shape", ShapeName(params.shape)}, {"ripeness", RipenessName(params.ripeness)},
+                          {"achene_insertion", AcheneInsertionName(params.achene_insertion)},
+                          {"sepal_attitude", SepalAttitudeName(params.sepal_attitude)},
+                          {"seed", std::to_string(params.seed)}};
+    fruit.fruit.numbers = {{"ripeness_value", params.ripeness}, {"length_to_width", params.length_to_width},
+                           {"widest_point", params.widest_point}, {"bend", params.bend},
+                           {"achene_count", static_cast<double>(params.achene_count)},
+                           {"sepal_count", static_cast<double>(params.sepal_count)}};
+    out.fruit = std::make_shared<const Asset>(std::move(fruit));
+    if (!berry.peduncle.triangles.empty()) {
+        Asset stalk;
+        stalk.id = NextAssetId();
+        stalk.name = std::string(name) + ":peduncle";
+        stalk.mesh = std::move(berry.peduncle);
+        Transform(stalk.mesh, model_from_mesh);
+        out.peduncle = std::make_shared<const Asset>(std::move(stalk));
+    }
+    std::lock_guard lock(mutex_);
+    cache_.emplace_front(hash, out);
+    if (cache_.size() > kProceduralCacheSize) cache_.pop_back();
+    return out;
 }
 
 }  // namespace berrysynth::scene

@@ -1,14 +1,19 @@
-// Meshes loaded once per spec, moved into their model frame, shared by every frame.
+// Meshes as the renderer and the labels see them: mesh files loaded once per spec, procedural
+// berries generated per instance (cached by parameters), each moved into its model frame.
 #pragma once
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <atomic>
+#include <list>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "scene/mesh.h"
+#include "scene/procedural/strawberry.h"
 #include "scene/spec/scene_spec.h"
 
 namespace berrysynth::scene {
@@ -22,32 +27,47 @@ struct FruitAxis {
 struct FruitInfo {
     double length_m = 0;  // |tip - stem|
     double width_m = 0;   // largest extent perpendicular to the axis
-    std::vector<std::pair<std::string, std::string>> labels;  // e.g. shape, ripeness
+    std::vector<std::pair<std::string, std::string>> labels;  // shape, ripeness, ...
+    std::vector<std::pair<std::string, double>> numbers;      // drawn generator parameters
 };
 
 struct Asset {
-    uint32_t id = 0;     // unique within the library: the renderer's cache key
-    std::string name;    // "assets/strawberry/x.obj" or "procedural:<hash>"
+    uint32_t id = 0;     // unique for the process: the renderer's cache key
+    std::string name;    // "assets/strawberry/x.ply" or "procedural:<parameter hash>"
     Mesh mesh;           // model frame: origin at the bbox centre, +Z along stem-to-tip (fruit)
     std::optional<FruitAxis> axis;
     FruitInfo fruit;
 };
+
+// A procedural berry: the fruit (berry and calyx) and its peduncle, in the same model frame.
+struct ProceduralFruit {
+    std::shared_ptr<const Asset> fruit;
+    std::shared_ptr<const Asset> peduncle;  // null when the berry has none
+};
+
+uint32_t NextAssetId();
+
+// The fruit model frame of a mesh: origin at the bbox centre of the mesh turned so that
+// stem-to-tip is +Z (DATASET.md).
+Eigen::Isometry3f FruitModelFromMesh(const Mesh& mesh, const Eigen::Vector3f& stem, const Eigen::Vector3f& tip);
+Asset MakeFruitAsset(Mesh mesh, const Eigen::Vector3f& stem, const Eigen::Vector3f& tip, std::string name);
 
 class AssetLibrary {
 public:
     // Loads every mesh the spec names; throws Error at the spec location of a bad mesh.
     explicit AssetLibrary(const SceneSpec& spec);
 
-    std::shared_ptr<const Asset> Fruit(size_t fruit_index) const { return fruit_[fruit_index]; }
+    // The mesh asset of fruit group `group` (null for a procedural group).
+    std::shared_ptr<const Asset> MeshFruit(size_t group) const { return mesh_fruit_[group]; }
+    // Generates (or finds in a small cache) the berry with these parameters. Thread-safe.
+    ProceduralFruit Procedural(const StrawberryParams& params) const;
     std::shared_ptr<const Asset> Ground() const { return ground_; }
 
 private:
-    std::vector<std::shared_ptr<const Asset>> fruit_;
+    std::vector<std::shared_ptr<const Asset>> mesh_fruit_;
     std::shared_ptr<const Asset> ground_;
+    mutable std::mutex mutex_;
+    mutable std::list<std::pair<uint64_t, ProceduralFruit>> cache_;  // most recent first
 };
-
-// Moves a fruit mesh into its model frame (origin at the bbox centre, +Z = stem to tip).
-Asset MakeFruitAsset(Mesh mesh, const Eigen::Vector3f& stem, const Eigen::Vector3f& tip,
-                     std::string name);
 
 }  // namespace berrysynth::scene

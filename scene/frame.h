@@ -12,7 +12,7 @@
 
 namespace berrysynth::scene {
 
-enum class Category { kFruit = 1, kGround = 100 };
+enum class Category { kFruit = 1, kLeaf = 2, kPeduncle = 3, kGround = 100 };
 
 struct Instance {
     std::shared_ptr<const Asset> asset;

@@ -1,27 +1,44 @@
 #include "scene/mesh_loader.h"
 
+#include "scene/color.h"
+
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <fstream>
 
 namespace berrysynth::scene {
 namespace {
+
+// Colours in mesh files are sRGB by convention; the renderer shades in linear RGB.
+Eigen::Vector3f Linear(float r, float g, float b) { return SrgbToLinear(Eigen::Vector3f(r, g, b)); }
 
 Eigen::Vector3f MaterialColor(const aiScene* scene, const aiMesh* mesh) {
     aiColor4D diffuse(0.6f, 0.6f, 0.6f, 1.0f);
     if (mesh->mMaterialIndex < scene->mNumMaterials) {
         scene->mMaterials[mesh->mMaterialIndex]->Get(AI_MATKEY_COLOR_DIFFUSE, diffuse);
     }
-    return {diffuse.r, diffuse.g, diffuse.b};
+    return Linear(diffuse.r, diffuse.g, diffuse.b);
 }
 
 }  // namespace
 
 Mesh LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
     const std::string where = named_at.ToString() + ": mesh '" + path.string() + "'";
+    // assimp 5.2's PLY reader never returns on a header without end_header (or on any garbage
+    // named .ply), so such a file is refused before assimp sees it.
+    if (path.extension() == ".ply" || path.extension() == ".PLY") {
+        std::ifstream in(path, std::ios::binary);
+        std::string head(64 * 1024, '\0');
+        in.read(head.data(), static_cast<std::streamsize>(head.size()));
+        head.resize(static_cast<size_t>(in.gcount()));
+        if (head.rfind("ply", 0) != 0 || head.find("\nend_header") == std::string::npos) {
+            ThrowBadInput(where + ": is not a PLY file (no 'ply' line first or no 'end_header' line); re-export it");
+        }
+    }
     Assimp::Importer importer;
     // PreTransformVertices flattens the node hierarchy with its transforms; points and lines
     // are dropped by SortByPType + the ignore flags.
@@ -29,10 +46,11 @@ Mesh LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
     const aiScene* scene = importer.ReadFile(
         path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                            aiProcess_PreTransformVertices | aiProcess_SortByPType |
-                           aiProcess_GenSmoothNormals | aiProcess_FindInvalidData);
+                           aiProcess_GenSmoothNormals | aiProcess_FindInvalidData |
+                           aiProcess_ValidateDataStructure);
     if (scene == nullptr) {
         ThrowBadInput(where + ": cannot be read: " + importer.GetErrorString() +
-                      " (is it a mesh format assimp reads: OBJ, PLY, STL, DAE, glTF, FBX?)");
+                      "; re-export it as OBJ, PLY, STL, DAE, glTF or FBX with triangle faces and finite vertex positions");
     }
     Mesh out;
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
@@ -47,7 +65,7 @@ Mesh LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
             }
             part.positions.emplace_back(v.x, v.y, v.z);
             part.normals.push_back(in->HasNormals() ? Eigen::Vector3f(in->mNormals[i].x, in->mNormals[i].y, in->mNormals[i].z) : Eigen::Vector3f::UnitZ());
-            part.colors.push_back(in->HasVertexColors(0) ? Eigen::Vector3f(in->mColors[0][i].r, in->mColors[0][i].g, in->mColors[0][i].b) : fallback);
+            part.colors.push_back(in->HasVertexColors(0) ? Linear(in->mColors[0][i].r, in->mColors[0][i].g, in->mColors[0][i].b) : fallback);
             if (in->HasTextureCoords(0)) part.uvs.emplace_back(in->mTextureCoords[0][i].x, in->mTextureCoords[0][i].y);
         }
         for (unsigned f = 0; f < in->mNumFaces; ++f) {
@@ -62,7 +80,7 @@ Mesh LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
     for (const Eigen::Vector3i& t : out.triangles) {
         area += (out.positions[t[1]] - out.positions[t[0]]).cross(out.positions[t[2]] - out.positions[t[0]]).norm();
     }
-    if (!(area > 0)) ThrowBadInput(where + ": all triangles have zero area");
+    if (!(area > 0)) ThrowBadInput(where + ": all triangles have zero area; re-export the surface with its real vertex positions");
     return out;
 }
 

@@ -3,14 +3,100 @@
 #include <cmath>
 #include <numbers>
 
+#include "scene/procedural/strawberry.h"
+
 namespace berrysynth::scene {
 namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180;
+constexpr int kPlacementTries = 200;
+constexpr int kOrientationTries = 10000;
 
 Eigen::Vector3d SampleVec3(const Vec3Spec& v, Rng& rng) {
     const double x = v[0].Sample(rng);
     const double y = v[1].Sample(rng);
     return {x, y, v[2].Sample(rng)};
 }
+
+Eigen::Isometry3d SampleCamera(const CameraSpec& c, Rng& rng) {
+    if (c.look_at) {
+        const Eigen::Vector3d eye = SampleVec3(c.look_at->eye, rng);
+        const Eigen::Vector3d target = SampleVec3(c.look_at->target, rng);
+        if ((target - eye).norm() < 1e-6) {
+            ThrowAt(c.look_at->loc, "camera.look_at: eye and target coincide; move the eye away from the target");
+        }
+        return LookAt(eye, target, c.look_at->up);
+    }
+    const OrbitSpec& o = *c.orbit;
+    const Eigen::Vector3d target = SampleVec3(o.target, rng);
+    const double distance = o.distance_m.Sample(rng);
+    const double azimuth = o.azimuth_deg.Sample(rng) * kDegToRad;
+    const double elevation = o.elevation_deg.Sample(rng) * kDegToRad;
+    const double roll = o.roll_deg.Sample(rng) * kDegToRad;
+    const Eigen::Vector3d eye = target + distance * Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
+                                                                    std::cos(elevation) * std::sin(azimuth),
+                                                                    std::sin(elevation));
+    Eigen::Isometry3d world_from_camera = LookAt(eye, target, Eigen::Vector3d::UnitZ());
+    world_from_camera.rotate(Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()));
+    return world_from_camera;
+}
+
+Eigen::Vector3d SampleDirection(const OrientationSpec& o, Rng& rng) {
+    switch (o.mode) {
+        case OrientationSpec::Mode::kFixed: {
+            const Eigen::Vector3d d = SampleVec3(o.direction, rng);
+            if (d.norm() < 1e-9) ThrowAt(o.loc, "fruit[].direction must not be zero");
+            return d.normalized();
+        }
+        case OrientationSpec::Mode::kUniform: {
+            Eigen::Vector3d d;
+            do {
+                d = {rng.Normal(), rng.Normal(), rng.Normal()};
+            } while (d.norm() < 1e-9);
+            return d.normalized();
+        }
+        case OrientationSpec::Mode::kHanging: {
+            const double tilt = std::min(std::abs(rng.Normal() * o.spread_deg.Sample(rng)), 180.0) * kDegToRad;
+            const double around = rng.Uniform(0, 2 * std::numbers::pi);
+            return {std::sin(tilt) * std::cos(around), std::sin(tilt) * std::sin(around), -std::cos(tilt)};
+        }
+    }
+    return -Eigen::Vector3d::UnitZ();
+}
+
+// The world stem-to-tip direction, redrawn while its camera-frame azimuth and elevation fall in
+// an excluded region (the paper's held-out orientations).
+Eigen::Vector3d SampleAllowedDirection(const OrientationSpec& o, const Eigen::Matrix3d& camera_from_world, Rng& rng) {
+    for (int i = 0; i < kOrientationTries; ++i) {
+        const Eigen::Vector3d d = SampleDirection(o, rng);
+        const Eigen::Vector3d v = camera_from_world * d;
+        const double azimuth = std::atan2(v.x(), -v.z()) / kDegToRad;
+        const double elevation = std::asin(std::clamp(-v.y(), -1.0, 1.0)) / kDegToRad;
+        bool excluded = false;
+        for (const OrientationRegion& r : o.exclude) excluded = excluded || r.Contains(azimuth, elevation);
+        if (!excluded) return d;
+    }
+    ThrowAt(o.loc, "the exclude regions cover every orientation this distribution draws; shrink them");
+}
+
+StrawberryParams SampleBerry(const ProceduralBerrySpec& p, Rng& rng) {
+    const std::string& shape = p.shapes[static_cast<size_t>(p.shape_index.Sample(rng))];
+    StrawberryParams b = DefaultStrawberry(*ParseShape(shape));
+    b.width_m = p.width_m.Sample(rng);
+    if (p.length_to_width) b.length_to_width = p.length_to_width->Sample(rng);
+    b.ripeness = p.ripeness.Sample(rng);
+    b.bend = p.bend.Sample(rng);
+    b.achene_count = static_cast<int>(std::lround(p.achene_count.Sample(rng)));
+    b.lod = p.lod.Sample(rng);
+    if (!p.peduncle) b.peduncle_length_m = 0;
+    b.seed = rng.NextU64();
+    return b;
+}
+
+struct Placed {
+    Eigen::Vector3d centre;
+    double radius;
+};
 
 }  // namespace
 
@@ -35,12 +121,8 @@ FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, 
     Rng rng(f.seed);
 
     f.camera = spec.camera.intrinsics;
-    const Eigen::Vector3d eye = SampleVec3(spec.camera.look_at.eye, rng);
-    const Eigen::Vector3d target = SampleVec3(spec.camera.look_at.target, rng);
-    if ((target - eye).norm() < 1e-6) {
-        ThrowAt(spec.camera.look_at.loc, "camera.look_at: eye and target coincide; move the eye away from the target");
-    }
-    f.world_from_camera = LookAt(eye, target, spec.camera.look_at.up);
+    f.world_from_camera = SampleCamera(spec.camera, rng);
+    const Eigen::Matrix3d camera_from_world = f.world_from_camera.linear().transpose();
 
     f.background = spec.background.color;
     const double ambient = spec.ambient.intensity.Sample(rng);
@@ -60,24 +142,60 @@ FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, 
         f.lights.push_back(l);
     }
 
+    // Fruit first (ids 1..n, in spec order), then their stalks, then the ground.
+    std::vector<Placed> placed;
+    std::vector<Instance> stalks;
     uint16_t next_id = 1;
-    for (size_t i = 0; i < spec.fruit.size(); ++i) {
-        const FruitSpec& fs = spec.fruit[i];
-        Instance inst;
-        inst.asset = assets.Fruit(i);
-        const Eigen::Vector3d position = SampleVec3(fs.position, rng);
-        Eigen::Vector3d direction = SampleVec3(fs.direction, rng);
-        if (direction.norm() < 1e-9) ThrowAt(fs.loc, "fruit[].direction must not be zero");
-        direction.normalize();
-        const double spin = fs.spin_deg.Sample(rng) * std::numbers::pi / 180;
-        // Model +Z goes to `direction`; the spin turns the fruit about its own axis first.
-        const Eigen::Matrix3d r = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), direction).toRotationMatrix() *
-                                  Eigen::AngleAxisd(spin, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-        inst.world_from_object.linear() = r;
-        inst.world_from_object.translation() = position;
-        inst.instance_id = next_id++;
-        inst.category = Category::kFruit;
-        f.instances.push_back(inst);
+    for (size_t g = 0; g < spec.fruit.size(); ++g) {
+        const FruitSpec& fs = spec.fruit[g];
+        const int count = static_cast<int>(std::lround(fs.count.Sample(rng)));
+        for (int k = 0; k < count; ++k) {
+            Instance inst;
+            std::shared_ptr<const Asset> peduncle;
+            if (fs.procedural) {
+                const ProceduralFruit berry = assets.Procedural(SampleBerry(*fs.procedural, rng));
+                inst.asset = berry.fruit;
+                peduncle = berry.peduncle;
+            } else {
+                inst.asset = assets.MeshFruit(g);
+            }
+            // Rejection sampling on spheres as wide as the fruit: bodies never interpenetrate
+            // (the spheres of elongated fruit leave their tips and sepals a little freedom).
+            const Eigen::Vector3f size = ComputeBounds(inst.asset->mesh).Size();
+            const double radius = 0.5 * std::max(size.x(), size.y());
+            Eigen::Vector3d position;
+            for (int tries = 0;; ++tries) {
+                if (tries == kPlacementTries) {
+                    ThrowAt(fs.loc, "cannot place " + std::to_string(count) + " fruit of this group without overlap in " +
+                                        std::to_string(kPlacementTries) + " tries; widen fruit[].position or lower fruit[].count");
+                }
+                position = SampleVec3(fs.position, rng);
+                bool overlaps = false;
+                for (const Placed& p : placed) overlaps = overlaps || (p.centre - position).norm() < p.radius + radius;
+                if (!overlaps) break;
+            }
+            placed.push_back({position, radius});
+            const Eigen::Vector3d direction = SampleAllowedDirection(fs.orientation, camera_from_world, rng);
+            const double spin = fs.spin_deg.Sample(rng) * kDegToRad;
+            // Model +Z goes to `direction`; the spin turns the fruit about its own axis first.
+            inst.world_from_object.linear() =
+                Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), direction).toRotationMatrix() *
+                Eigen::AngleAxisd(spin, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+            inst.world_from_object.translation() = position;
+            inst.instance_id = next_id++;
+            inst.category = Category::kFruit;
+            f.instances.push_back(inst);
+            if (peduncle) {
+                Instance stalk = inst;
+                stalk.asset = peduncle;
+                stalk.category = Category::kPeduncle;
+                stalks.push_back(stalk);
+            }
+        }
+    }
+    for (Instance& stalk : stalks) {
+        stalk.instance_id = next_id++;
+        f.instances.push_back(stalk);
     }
     if (assets.Ground()) {
         Instance g;

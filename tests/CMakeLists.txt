@@ -4,9 +4,6 @@ include(GoogleTest)
 # One gtest binary per layer; the tree under tests/ mirrors the source tree.
 function(berrysynth_layer_tests layer label)
     file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
-    if(BERRYSYNTH_WIP_EXCLUDE)
-        list(FILTER sources EXCLUDE REGEX "procedural|mesh_writer")
-    endif()
     add_executable(${layer}_tests ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.cpp)
     target_link_libraries(${layer}_tests PRIVATE ${ARGN} GTest::gtest_main)
     target_compile_definitions(${layer}_tests PRIVATE
@@ -22,3 +19,12 @@ target_sources(exporters_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/renderer/test
 berrysynth_layer_tests(tools integration berrysynth_scene)
 target_sources(tools_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli.cpp)
 add_dependencies(tools_tests berrysynth)
+berrysynth_layer_tests(estimator unit berrysynth_estimator ${TORCH_LIBRARIES})
+# The estimator's smoke test renders, trains, evaluates and predicts through the real CLI.
+add_executable(estimator_smoke_tests ${CMAKE_CURRENT_SOURCE_DIR}/estimator/train_smoke.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.cpp ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli.cpp)
+target_link_libraries(estimator_smoke_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(estimator_smoke_tests PRIVATE
+    BERRYSYNTH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" BERRYSYNTH_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(estimator_smoke_tests berrysynth)
+gtest_discover_tests(estimator_smoke_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)

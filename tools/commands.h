@@ -17,5 +17,13 @@ int DefaultThreads();
 
 Command AddRenderCommand(CLI::App& app);
 Command AddValidateCommand(CLI::App& app);
+Command AddTrainCommand(CLI::App& app);
+Command AddEvalCommand(CLI::App& app);
+Command AddPredictCommand(CLI::App& app);
+Command AddMakeBerryCommand(CLI::App& app);
+Command AddMergeCommand(CLI::App& app);
+Command AddStatsCommand(CLI::App& app);
+Command AddPreviewCommand(CLI::App& app);
+Command AddReportCommand(CLI::App& app);
 
 }  // namespace berrysynth::tools

@@ -24,6 +24,14 @@ int main(int argc, char** argv) {
     const std::vector<tools::Command> commands = {
         tools::AddRenderCommand(app),
         tools::AddValidateCommand(app),
+        tools::AddTrainCommand(app),
+        tools::AddEvalCommand(app),
+        tools::AddPredictCommand(app),
+        tools::AddMakeBerryCommand(app),
+        tools::AddMergeCommand(app),
+        tools::AddStatsCommand(app),
+        tools::AddPreviewCommand(app),
+        tools::AddReportCommand(app),
     };
     try {
         app.parse(argc, argv);

@@ -10,6 +10,7 @@ Command AddRenderCommand(CLI::App& app) {
     struct Args {
         exporters::RenderOptions options;
         bool resume = false, force = false;
+        std::string shard;
     };
     auto args = std::make_shared<Args>();
     args->options.threads = DefaultThreads();
@@ -20,12 +21,24 @@ Command AddRenderCommand(CLI::App& app) {
         ->check(CLI::Range(int64_t{1}, int64_t{100'000'000}));
     sub->add_option("--seed", args->options.seed, "Seed (overrides the spec)");
     sub->add_option("--threads", args->options.threads, "Worker threads")->check(CLI::Range(1, 64));
+    sub->add_option("--frame", args->options.only_frame, "Render only this frame index (bitwise the same as in a full run)")
+        ->check(CLI::NonNegativeNumber);
+    sub->add_option("--shard", args->shard, "K/N: render the K-th (0-based) of N contiguous blocks of frames");
     sub->add_flag("--resume", args->resume, "Continue an interrupted run in the output folder");
     sub->add_flag("--force", args->force, "Replace berrysynth's files in a non-empty output folder");
     sub->add_flag("-q,--quiet", args->options.quiet, "No progress lines");
     return {sub, [args] {
                 if (args->resume && args->force) throw CLI::ValidationError("--resume and --force exclude each other");
                 exporters::RenderOptions& o = args->options;
+                if (!args->shard.empty()) {
+                    int k = -1, n = 0;
+                    char tail = 0;
+                    if (std::sscanf(args->shard.c_str(), "%d/%d%c", &k, &n, &tail) != 2) {
+                        throw CLI::ValidationError("--shard must look like K/N, for example 0/4");
+                    }
+                    o.shard_index = k;
+                    o.shard_count = n;
+                }
                 o.mode = args->resume ? exporters::OutputMode::kResume
                                       : args->force ? exporters::OutputMode::kForce : exporters::OutputMode::kNew;
                 exporters::RunRender(o);

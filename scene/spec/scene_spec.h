@@ -25,9 +25,19 @@ struct LookAtSpec {
     FileLoc loc;
 };
 
+// The camera on a sphere around a target: azimuth about world +Z from +X, elevation above
+// the target's horizontal plane, roll about the viewing axis.
+struct OrbitSpec {
+    Vec3Spec target;
+    Scalar distance_m, azimuth_deg, elevation_deg;
+    Scalar roll_deg = Scalar::Constant(0);
+    FileLoc loc;
+};
+
 struct CameraSpec {
     CameraIntrinsics intrinsics;
-    LookAtSpec look_at;
+    std::optional<LookAtSpec> look_at;  // exactly one of look_at and orbit
+    std::optional<OrbitSpec> orbit;
     FileLoc loc;
 };
 
@@ -55,14 +65,49 @@ struct BackgroundSpec {
     FileLoc loc;
 };
 
+// Parameters of procedural strawberries, each drawn per instance (scene/procedural/strawberry.h).
+struct ProceduralBerrySpec {
+    std::vector<std::string> shapes;  // the shape of an instance is shapes[shape_index]
+    Scalar shape_index;
+    Scalar width_m, ripeness, lod;
+    std::optional<Scalar> length_to_width;  // absent: the shape's typical value
+    Scalar bend = Scalar::Constant(0);
+    Scalar achene_count = Scalar::Constant(220);
+    bool peduncle = true;  // a fruit stalk, as its own instance
+    FileLoc loc;
+};
+
+// A region of the camera-frame (azimuth, elevation) state space (DATASET.md conventions).
+struct OrientationRegion {
+    double azimuth_min_deg, azimuth_max_deg, elevation_min_deg, elevation_max_deg;
+    FileLoc loc;
+    bool Contains(double azimuth_deg, double elevation_deg) const;
+};
+
+struct OrientationSpec {
+    enum class Mode {
+        kFixed,    // `direction`, world frame (components may be distributions)
+        kUniform,  // uniform on the sphere
+        kHanging,  // tip down (world -Z), tilted by a half-normal angle of `spread_deg`
+    };
+    Mode mode = Mode::kFixed;
+    Vec3Spec direction{Scalar::Constant(0), Scalar::Constant(0), Scalar::Constant(-1)};
+    Scalar spread_deg = Scalar::Constant(20);
+    std::vector<OrientationRegion> exclude;  // resampled until outside all of them
+    FileLoc loc;
+};
+
+// A group of `count` fruit drawn alike: a mesh file or procedural berries.
 struct FruitSpec {
-    std::filesystem::path mesh;  // resolved against the spec's folder
+    Scalar count = Scalar::Constant(1);
+    std::filesystem::path mesh;  // resolved against the spec's folder; empty for procedural
     std::string mesh_as_written;  // as the spec names it: recorded in annotations
-    Eigen::Vector3d stem;         // mesh coordinates (before scale)
-    Eigen::Vector3d tip;
+    Eigen::Vector3d stem{0, 0, 0};  // mesh coordinates (before scale)
+    Eigen::Vector3d tip{0, 0, -1};
     double scale = 1.0;           // mesh units to metres
+    std::optional<ProceduralBerrySpec> procedural;
     Vec3Spec position;            // world, metres: where the model origin (bbox centre) goes
-    Vec3Spec direction;           // world stem-to-tip direction (normalised when sampled)
+    OrientationSpec orientation;
     Scalar spin_deg = Scalar::Constant(0);  // rotation about the stem-to-tip axis
     FileLoc loc;
 };
@@ -82,8 +127,11 @@ struct SceneSpec {
     std::vector<LightSpec> lights;
     std::vector<FruitSpec> fruit;
     OutputSpec output;
-    std::string source_yaml;  // the spec's text, for ResolvedSpecYaml
+    std::string source_yaml;  // the spec's text with includes resolved, for ResolvedSpecYaml
 };
+
+// Limits that protect a machine from a typo; each message names the key to change.
+inline constexpr int kMaxFruitPerFrame = 2000;
 
 // Parses and validates a spec; throws Error with "file:line:col: ..." on bad input.
 SceneSpec LoadSceneSpec(const std::filesystem::path& path);

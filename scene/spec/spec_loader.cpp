@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "scene/color.h"
 #include "scene/spec/scene_spec.h"
 
 namespace berrysynth::scene {
@@ -63,8 +64,11 @@ public:
     void ExpectMap(const YAML::Node& node, const std::string& what,
                    const std::vector<std::string>& allowed) const {
         if (!node.IsMap()) Fail(node, what + " must be a map with keys: " + JoinKeys(allowed));
+        std::set<std::string> seen;
         for (const auto& entry : node) {
+            if (!entry.first.IsScalar()) Fail(entry.first, what + " keys must be plain names, one of: " + JoinKeys(allowed));
             const std::string key = entry.first.as<std::string>();
+            if (!seen.insert(key).second) Fail(entry.first, "key '" + key + "' appears twice in " + what + "; keep one");
             if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
             const std::string hint = Closest(key, allowed);
             Fail(entry.first, "unknown key '" + key + "' in " + what +
@@ -119,12 +123,9 @@ public:
         if (!node.IsSequence() || node.size() != 3) {
             Fail(node, what + " must be a list of 3 sRGB values in [0, 1]");
         }
-        Eigen::Vector3f linear;
-        for (int i = 0; i < 3; ++i) {
-            const double c = Number(node[i], what, 0, 1);
-            linear[i] = static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
-        }
-        return linear;
+        Eigen::Vector3f srgb;
+        for (int i = 0; i < 3; ++i) srgb[i] = static_cast<float>(Number(node[i], what, 0, 1));
+        return SrgbToLinear(srgb);
     }
 
     // A constant or one of the distributions of docs/scene-spec.md, within [lo, hi].
@@ -147,7 +148,7 @@ public:
             s.a = Number(range[0], what, lo, hi);
             s.b = Number(range[1], what, lo, hi);
             if (s.a > s.b) Fail(range, what + ": " + name + " low " + range[0].Scalar() + " is above high " + range[1].Scalar() + "; swap them");
-            if (log && s.a <= 0) Fail(range, what + ": log_uniform bounds must be positive");
+            if (log && s.a <= 0) Fail(range, what + ": log_uniform bounds must be positive; use a low bound above 0");
         } else if (node["normal"]) {
             const YAML::Node n = node["normal"];
             ExpectMap(n, what + ".normal", {"mean", "std", "min", "max"});
@@ -215,6 +216,9 @@ CameraIntrinsics ReadIntrinsics(const Reader& r, const YAML::Node& node) {
     k.fy = r.Number(Required(r, node, "fy", "camera.intrinsics"), "camera.intrinsics.fy");
     if (k.fx <= 0) r.Fail(node["fx"], "camera.intrinsics.fx must be a positive focal length in pixels");
     if (k.fy <= 0) r.Fail(node["fy"], "camera.intrinsics.fy must be a positive focal length in pixels");
+    // Below 1 px the camera rays overflow float (Embree aborts near 1e-20); no lens is that wide.
+    if (k.fx < 1) r.Fail(node["fx"], "camera.intrinsics.fx must be at least 1 pixel (fx = width / 2 / tan(horizontal fov / 2))");
+    if (k.fy < 1) r.Fail(node["fy"], "camera.intrinsics.fy must be at least 1 pixel (fy = height / 2 / tan(vertical fov / 2))");
     k.cx = node["cx"] ? r.Number(node["cx"], "camera.intrinsics.cx") : (k.width - 1) / 2.0;
     k.cy = node["cy"] ? r.Number(node["cy"], "camera.intrinsics.cy") : (k.height - 1) / 2.0;
     if (k.cx < -0.5 || k.cx > k.width - 0.5) {
@@ -236,18 +240,32 @@ CameraIntrinsics ReadIntrinsics(const Reader& r, const YAML::Node& node) {
 }
 
 CameraSpec ReadCamera(const Reader& r, const YAML::Node& node) {
-    r.ExpectMap(node, "camera", {"intrinsics", "look_at"});
+    r.ExpectMap(node, "camera", {"intrinsics", "look_at", "orbit"});
     CameraSpec c;
     c.loc = r.Loc(node);
     c.intrinsics = ReadIntrinsics(r, Required(r, node, "intrinsics", "camera"));
-    const YAML::Node look = Required(r, node, "look_at", "camera");
-    r.ExpectMap(look, "camera.look_at", {"eye", "target", "up"});
-    c.look_at.loc = r.Loc(look);
-    c.look_at.eye = r.Vector3Distribution(Required(r, look, "eye", "camera.look_at"), "camera.look_at.eye");
-    c.look_at.target = r.Vector3Distribution(Required(r, look, "target", "camera.look_at"), "camera.look_at.target");
-    if (look["up"]) {
-        c.look_at.up = r.Vector3(look["up"], "camera.look_at.up");
-        if (c.look_at.up.norm() < 1e-9) r.Fail(look["up"], "camera.look_at.up must not be zero");
+    if (node["look_at"] && node["orbit"]) r.Fail(node["orbit"], "camera has both look_at and orbit; keep one");
+    if (const YAML::Node look = node["look_at"]) {
+        r.ExpectMap(look, "camera.look_at", {"eye", "target", "up"});
+        LookAtSpec& l = c.look_at.emplace();
+        l.loc = r.Loc(look);
+        l.eye = r.Vector3Distribution(Required(r, look, "eye", "camera.look_at"), "camera.look_at.eye");
+        l.target = r.Vector3Distribution(Required(r, look, "target", "camera.look_at"), "camera.look_at.target");
+        if (look["up"]) {
+            l.up = r.Vector3(look["up"], "camera.look_at.up");
+            if (l.up.norm() < 1e-9) r.Fail(look["up"], "camera.look_at.up must not be zero");
+        }
+    } else if (const YAML::Node orbit = node["orbit"]) {
+        r.ExpectMap(orbit, "camera.orbit", {"target", "distance_m", "azimuth_deg", "elevation_deg", "roll_deg"});
+        OrbitSpec& o = c.orbit.emplace();
+        o.loc = r.Loc(orbit);
+        o.target = r.Vector3Distribution(Required(r, orbit, "target", "camera.orbit"), "camera.orbit.target");
+        o.distance_m = r.Distribution(Required(r, orbit, "distance_m", "camera.orbit"), "camera.orbit.distance_m", 1e-3, 1e3);
+        o.azimuth_deg = r.Distribution(Required(r, orbit, "azimuth_deg", "camera.orbit"), "camera.orbit.azimuth_deg");
+        o.elevation_deg = r.Distribution(Required(r, orbit, "elevation_deg", "camera.orbit"), "camera.orbit.elevation_deg", -89.9, 89.9);
+        if (orbit["roll_deg"]) o.roll_deg = r.Distribution(orbit["roll_deg"], "camera.orbit.roll_deg");
+    } else {
+        r.Fail(node, "camera needs look_at (eye, target) or orbit (target, distance_m, azimuth_deg, elevation_deg)");
     }
     return c;
 }
@@ -284,11 +302,11 @@ LightSpec ReadLight(const Reader& r, const YAML::Node& node) {
     if (type == "directional") {
         l.type = LightSpec::Type::kDirectional;
         l.direction = r.Vector3Distribution(Required(r, node, "direction", "a directional light"), "lights[].direction");
-        if (node["position"]) r.Fail(node["position"], "a directional light has a direction, not a position");
+        if (node["position"]) r.Fail(node["position"], "a directional light has a direction, not a position; remove 'position' or use type: point");
     } else if (type == "point") {
         l.type = LightSpec::Type::kPoint;
         l.position = r.Vector3Distribution(Required(r, node, "position", "a point light"), "lights[].position");
-        if (node["direction"]) r.Fail(node["direction"], "a point light has a position, not a direction");
+        if (node["direction"]) r.Fail(node["direction"], "a point light has a position, not a direction; remove 'direction' or use type: directional");
     } else {
         r.Fail(node["type"], "unknown light type '" + type + "' (valid: directional, point)");
     }
@@ -298,31 +316,148 @@ LightSpec ReadLight(const Reader& r, const YAML::Node& node) {
     return l;
 }
 
+const std::vector<std::string> kShapeNames = {"conical", "long_conical", "globose", "cordate",
+                                              "biconical", "wedged", "ovoid", "oblate"};
+
+ProceduralBerrySpec ReadProcedural(const Reader& r, const YAML::Node& node) {
+    r.ExpectMap(node, "fruit[].procedural", {"shape", "shape_weights", "width_m", "length_to_width", "ripeness", "bend", "achene_count", "lod", "peduncle"});
+    ProceduralBerrySpec p;
+    p.loc = r.Loc(node);
+    const YAML::Node shape = node["shape"];
+    if (!shape) {
+        p.shapes = {"conical"};
+    } else if (shape.IsScalar()) {
+        p.shapes = {shape.Scalar()};
+    } else if (shape.IsMap() && shape["choice"]) {
+        r.ExpectMap(shape, "fruit[].procedural.shape", {"choice", "weights"});
+        if (!shape["choice"].IsSequence() || shape["choice"].size() == 0) r.Fail(shape, "fruit[].procedural.shape.choice must be a non-empty list of shapes");
+        for (const auto& v : shape["choice"]) p.shapes.push_back(r.String(v, "fruit[].procedural.shape"));
+    } else {
+        r.Fail(shape, "fruit[].procedural.shape must be a shape name or {choice: [...], weights: [...]}");
+    }
+    for (size_t i = 0; i < p.shapes.size(); ++i) {
+        if (std::find(kShapeNames.begin(), kShapeNames.end(), p.shapes[i]) == kShapeNames.end()) {
+            const std::string hint = Closest(p.shapes[i], kShapeNames);
+            r.Fail(shape, "unknown strawberry shape '" + p.shapes[i] + "'" + (hint.empty() ? " (valid: " + JoinKeys(kShapeNames) + ")" : " (did you mean '" + hint + "'?)"));
+        }
+    }
+    p.shape_index.kind = Scalar::Kind::kChoice;
+    p.shape_index.loc = p.loc;
+    for (size_t i = 0; i < p.shapes.size(); ++i) p.shape_index.choices.push_back(static_cast<double>(i));
+    if (shape && shape.IsMap() && shape["weights"]) {
+        const YAML::Node w = shape["weights"];
+        if (!w.IsSequence() || w.size() != p.shapes.size()) r.Fail(w, "fruit[].procedural.shape.weights must list one number per shape");
+        for (const auto& v : w) p.shape_index.weights.push_back(r.Number(v, "fruit[].procedural.shape.weights", 0, 1e300));
+        if (std::all_of(p.shape_index.weights.begin(), p.shape_index.weights.end(), [](double x) { return x == 0; })) r.Fail(w, "fruit[].procedural.shape.weights must not all be zero");
+    }
+    p.width_m = node["width_m"] ? r.Distribution(node["width_m"], "fruit[].procedural.width_m", 0.005, 0.1) : Scalar::Constant(0.03);
+    if (node["length_to_width"]) p.length_to_width = r.Distribution(node["length_to_width"], "fruit[].procedural.length_to_width", 0.3, 4);
+    p.ripeness = node["ripeness"] ? r.Distribution(node["ripeness"], "fruit[].procedural.ripeness", 0, 1) : Scalar::Constant(0.85);
+    if (node["bend"]) p.bend = r.Distribution(node["bend"], "fruit[].procedural.bend", -0.3, 0.3);
+    if (node["achene_count"]) p.achene_count = r.Distribution(node["achene_count"], "fruit[].procedural.achene_count", 0, 1000);
+    p.lod = node["lod"] ? r.Distribution(node["lod"], "fruit[].procedural.lod", 0, 1) : Scalar::Constant(0.3);
+    if (node["peduncle"]) {
+        const std::string v = r.String(node["peduncle"], "fruit[].procedural.peduncle");
+        if (v != "true" && v != "false") r.Fail(node["peduncle"], "fruit[].procedural.peduncle must be true or false");
+        p.peduncle = v == "true";
+    }
+    return p;
+}
+
+OrientationSpec ReadOrientation(const Reader& r, const YAML::Node& fruit) {
+    OrientationSpec o;
+    o.loc = r.Loc(fruit);
+    if (fruit["direction"] && fruit["orientation"]) r.Fail(fruit["orientation"], "a fruit has both direction and orientation; keep one");
+    if (fruit["direction"]) o.direction = r.Vector3Distribution(fruit["direction"], "fruit[].direction");
+    if (const YAML::Node node = fruit["orientation"]) {
+        o.loc = r.Loc(node);
+        if (node.IsScalar()) {
+            if (node.Scalar() != "uniform") r.Fail(node, "fruit[].orientation must be uniform, {hanging: {spread_deg}} or {uniform: {exclude: [...]}}");
+            o.mode = OrientationSpec::Mode::kUniform;
+        } else {
+            r.ExpectMap(node, "fruit[].orientation", {"uniform", "hanging", "fixed"});
+            if (node.size() != 1) r.Fail(node, "fruit[].orientation takes exactly one of uniform, hanging, fixed");
+            const auto entry = *node.begin();
+            const std::string mode = entry.first.as<std::string>();
+            const YAML::Node body = entry.second;
+            if (mode == "fixed") {
+                o.direction = r.Vector3Distribution(body, "fruit[].orientation.fixed");
+            } else {
+                o.mode = mode == "uniform" ? OrientationSpec::Mode::kUniform : OrientationSpec::Mode::kHanging;
+                if (!body.IsNull()) {
+                    r.ExpectMap(body, "fruit[].orientation." + mode, mode == "hanging" ? std::vector<std::string>{"spread_deg", "exclude"} : std::vector<std::string>{"exclude"});
+                    if (body["spread_deg"]) o.spread_deg = r.Distribution(body["spread_deg"], "fruit[].orientation.hanging.spread_deg", 0, 180);
+                    if (const YAML::Node ex = body["exclude"]) {
+                        if (!ex.IsSequence()) r.Fail(ex, "exclude must be a list of {azimuth_deg: [min, max], elevation_deg: [min, max]}");
+                        for (const auto& region : ex) {
+                            r.ExpectMap(region, "exclude[]", {"azimuth_deg", "elevation_deg"});
+                            OrientationRegion g{-180, 180, -90, 90, r.Loc(region)};
+                            for (const char* key : {"azimuth_deg", "elevation_deg"}) {
+                                if (!region[key]) continue;
+                                const YAML::Node range = region[key];
+                                if (!range.IsSequence() || range.size() != 2) r.Fail(range, std::string("exclude[].") + key + " must be [min, max]");
+                                const bool az = std::string(key) == "azimuth_deg";
+                                const double lo = r.Number(range[0], std::string("exclude[].") + key, az ? -180 : -90, az ? 180 : 90);
+                                const double hi = r.Number(range[1], std::string("exclude[].") + key, az ? -180 : -90, az ? 180 : 90);
+                                if (lo >= hi) r.Fail(range, std::string("exclude[].") + key + " min must be below max; swap them or widen the range");
+                                (az ? g.azimuth_min_deg : g.elevation_min_deg) = lo;
+                                (az ? g.azimuth_max_deg : g.elevation_max_deg) = hi;
+                            }
+                            o.exclude.push_back(g);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    return o;
+}
+
 FruitSpec ReadFruit(const Reader& r, const YAML::Node& node) {
-    r.ExpectMap(node, "fruit[]", {"mesh", "stem", "tip", "scale", "position", "direction", "spin_deg"});
+    r.ExpectMap(node, "fruit[]", {"count", "mesh", "stem", "tip", "scale", "procedural", "position", "direction", "orientation", "spin_deg"});
     FruitSpec f;
     f.loc = r.Loc(node);
-    const YAML::Node mesh = Required(r, node, "mesh", "a fruit");
-    f.mesh_as_written = r.String(mesh, "fruit[].mesh");
-    f.mesh = r.file().parent_path() / f.mesh_as_written;
-    if (!std::filesystem::is_regular_file(f.mesh)) {
-        r.Fail(mesh, "mesh file '" + f.mesh_as_written + "' not found (looked for " + f.mesh.string() + "; paths are relative to the spec's folder)");
+    if (node["count"]) f.count = r.Distribution(node["count"], "fruit[].count", 0, kMaxFruitPerFrame);
+    if (node["mesh"] && node["procedural"]) r.Fail(node["procedural"], "a fruit has both mesh and procedural; keep one");
+    if (const YAML::Node p = node["procedural"]) {
+        f.procedural = ReadProcedural(r, p);
+        for (const char* key : {"stem", "tip", "scale"}) {
+            if (node[key]) r.Fail(node[key], std::string("'") + key + "' belongs to a mesh fruit; a procedural berry knows its own stem and tip");
+        }
+    } else {
+        const YAML::Node mesh = Required(r, node, "mesh", "a fruit (or give 'procedural')");
+        f.mesh_as_written = r.String(mesh, "fruit[].mesh");
+        f.mesh = r.file().parent_path() / f.mesh_as_written;
+        if (!std::filesystem::is_regular_file(f.mesh)) {
+            r.Fail(mesh, "mesh file '" + f.mesh_as_written + "' not found (looked for " + f.mesh.string() + "; paths are relative to the spec's folder)");
+        }
+        f.stem = r.Vector3(Required(r, node, "stem", "a mesh fruit"), "fruit[].stem");
+        f.tip = r.Vector3(Required(r, node, "tip", "a mesh fruit"), "fruit[].tip");
+        if ((f.tip - f.stem).norm() < 1e-9) r.Fail(node["tip"], "fruit[].tip must differ from fruit[].stem: they define the fruit's axis");
+        if (node["scale"]) f.scale = r.Number(node["scale"], "fruit[].scale", 1e-6, 1e6);
     }
-    f.stem = r.Vector3(Required(r, node, "stem", "a fruit"), "fruit[].stem");
-    f.tip = r.Vector3(Required(r, node, "tip", "a fruit"), "fruit[].tip");
-    if ((f.tip - f.stem).norm() < 1e-9) r.Fail(node["tip"], "fruit[].tip must differ from fruit[].stem: they define the fruit's axis");
-    if (node["scale"]) f.scale = r.Number(node["scale"], "fruit[].scale", 1e-6, 1e6);
-    if (f.scale <= 0) r.Fail(node["scale"], "fruit[].scale must be positive");
     f.position = r.Vector3Distribution(Required(r, node, "position", "a fruit"), "fruit[].position");
-    f.direction = node["direction"] ? r.Vector3Distribution(node["direction"], "fruit[].direction")
-                                    : Vec3Spec{Scalar::Constant(0), Scalar::Constant(0), Scalar::Constant(-1)};
+    f.orientation = ReadOrientation(r, node);
     if (node["spin_deg"]) f.spin_deg = r.Distribution(node["spin_deg"], "fruit[].spin_deg");
     return f;
 }
 
 }  // namespace
 
-SceneSpec ParseSceneSpec(const std::string& yaml_text, const std::filesystem::path& name) {
+namespace {
+
+std::string ReadSpecText(const std::filesystem::path& path, const std::string& missing_hint) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) ThrowBadInput(missing_hint);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+// `include: base.yaml` loads a complete base spec; each top-level section this file gives
+// replaces the base's section whole, the others are inherited (docs/scene-spec.md).
+SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
+                std::vector<std::filesystem::path>& include_stack) {
     Reader r(name);
     YAML::Node root;
     try {
@@ -331,24 +466,54 @@ SceneSpec ParseSceneSpec(const std::string& yaml_text, const std::filesystem::pa
         ThrowAt({name.string(), e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg);
     }
     if (!root || root.IsNull()) ThrowAt({name.string(), 1, 1}, "the spec is empty; see docs/scene-spec.md");
-    r.ExpectMap(root, "the spec", {"seed", "frames", "camera", "background", "ambient", "lights", "fruit", "output"});
+    r.ExpectMap(root, "the spec", {"include", "seed", "frames", "camera", "background", "ambient", "lights", "fruit", "output"});
 
     SceneSpec spec;
+    YAML::Node resolved = root;
+    if (const YAML::Node inc = root["include"]) {
+        const std::filesystem::path path = name.parent_path() / r.String(inc, "include");
+        const std::filesystem::path canonical = std::filesystem::weakly_canonical(path);
+        std::string chain;
+        for (const auto& p : include_stack) chain += p.filename().string() + " -> ";
+        if (std::find(include_stack.begin(), include_stack.end(), canonical) != include_stack.end()) {
+            r.Fail(inc, "include cycle: " + chain + canonical.filename().string() + "; remove one of the includes");
+        }
+        if (!std::filesystem::is_regular_file(path)) r.Fail(inc, "included spec '" + inc.Scalar() + "' not found (looked for " + path.string() + ")");
+        include_stack.push_back(canonical);
+        spec = Parse(ReadSpecText(path, path.string() + ": cannot read the included spec"), path, include_stack);
+        include_stack.pop_back();
+        resolved = YAML::Load(spec.source_yaml);
+        for (const auto& entry : root) {
+            if (entry.first.as<std::string>() != "include") resolved[entry.first.as<std::string>()] = entry.second;
+        }
+    }
     spec.file = name;
-    spec.source_yaml = yaml_text;
     if (root["seed"]) spec.seed = static_cast<uint64_t>(r.Integer(root["seed"], "seed", 0, (int64_t{1} << 53)));
     if (root["frames"]) spec.frames = r.Integer(root["frames"], "frames", 1, 100'000'000);
-    spec.camera = ReadCamera(r, Required(r, root, "camera", "the spec"));
+    const bool base = static_cast<bool>(root["include"]);
+    if (root["camera"] || !base) spec.camera = ReadCamera(r, Required(r, root, "camera", "the spec"));
     if (root["background"]) spec.background = ReadBackground(r, root["background"]);
     if (root["ambient"]) spec.ambient = ReadAmbient(r, root["ambient"]);
     if (const YAML::Node lights = root["lights"]) {
-        if (!lights.IsSequence()) r.Fail(lights, "lights must be a list");
+        if (!lights.IsSequence()) r.Fail(lights, "lights must be a list of lights, each starting with '- '");
+        spec.lights.clear();
         for (const auto& l : lights) spec.lights.push_back(ReadLight(r, l));
     }
-    const YAML::Node fruit = Required(r, root, "fruit", "the spec");
-    if (!fruit.IsSequence()) r.Fail(fruit, "fruit must be a list of fruit instances");
-    if (fruit.size() == 0) r.Fail(fruit, "fruit is empty: a dataset needs at least one fruit to annotate");
-    for (const auto& f : fruit) spec.fruit.push_back(ReadFruit(r, f));
+    if (root["fruit"] || !base) {
+        const YAML::Node fruit = Required(r, root, "fruit", "the spec");
+        if (!fruit.IsSequence()) r.Fail(fruit, "fruit must be a list of fruit groups");
+        if (fruit.size() == 0) r.Fail(fruit, "fruit is empty: a dataset needs at least one fruit to annotate");
+        spec.fruit.clear();
+        double most = 0;
+        for (const auto& f : fruit) {
+            spec.fruit.push_back(ReadFruit(r, f));
+            most += spec.fruit.back().count.Highest();
+        }
+        if (most > kMaxFruitPerFrame) {
+            r.Fail(fruit, "up to " + std::to_string(static_cast<int64_t>(most)) + " fruit per frame exceeds the limit of " + std::to_string(kMaxFruitPerFrame) + "; lower fruit[].count");
+        }
+        if (most < 1) r.Fail(fruit, "every fruit count is 0: a dataset needs at least one fruit to annotate; raise a fruit[].count above 0");
+    }
     if (const YAML::Node out = root["output"]) {
         r.ExpectMap(out, "output", {"image_format", "jpeg_quality"});
         if (out["image_format"]) {
@@ -359,7 +524,22 @@ SceneSpec ParseSceneSpec(const std::string& yaml_text, const std::filesystem::pa
         }
         if (out["jpeg_quality"]) spec.output.jpeg_quality = static_cast<int>(r.Integer(out["jpeg_quality"], "output.jpeg_quality", 1, 100));
     }
+    YAML::Emitter emitter;
+    emitter << resolved;
+    spec.source_yaml = emitter.c_str();
     return spec;
+}
+
+}  // namespace
+
+bool OrientationRegion::Contains(double azimuth_deg, double elevation_deg) const {
+    return azimuth_deg >= azimuth_min_deg && azimuth_deg <= azimuth_max_deg &&
+           elevation_deg >= elevation_min_deg && elevation_deg <= elevation_max_deg;
+}
+
+SceneSpec ParseSceneSpec(const std::string& yaml_text, const std::filesystem::path& name) {
+    std::vector<std::filesystem::path> stack{std::filesystem::weakly_canonical(name)};
+    return Parse(yaml_text, name, stack);
 }
 
 std::string ResolvedSpecYaml(const SceneSpec& spec) {
@@ -372,11 +552,7 @@ std::string ResolvedSpecYaml(const SceneSpec& spec) {
 }
 
 SceneSpec LoadSceneSpec(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) ThrowBadInput(path.string() + ": cannot read the spec file (does it exist?)");
-    std::stringstream text;
-    text << in.rdbuf();
-    return ParseSceneSpec(text.str(), path);
+    return ParseSceneSpec(ReadSpecText(path, path.string() + ": cannot read the spec file (does it exist?)"), path);
 }
 
 }  // namespace berrysynth::scene

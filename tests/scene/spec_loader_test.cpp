@@ -54,7 +54,7 @@ TEST(SpecLoaderTest, MissingMeshNamesThePath) {
 TEST(SpecLoaderTest, NegativeFocalLength) {
     std::string yaml = Spec();
     yaml.replace(yaml.find("fx: 50"), 6, "fx: -5");
-    EXPECT_EQ(ErrorOf(yaml), "4:43: camera.intrinsics.fx must be a positive focal length in pixels");
+    EXPECT_EQ(ErrorOf(yaml), "4:43: camera.intrinsics.fx must be a focal length of at least 1 pixel (fx = width / 2 / tan(horizontal fov / 2))");
 }
 
 TEST(SpecLoaderTest, PrincipalPointOutsideTheImage) {

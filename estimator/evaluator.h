@@ -1,0 +1,42 @@
+// Evaluation of a model on a dataset: per-fruit errors, their summary, inference speed, and the
+// files of DATASET.md "Estimator files" plus the paper's three figures.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <vector>
+
+#include "estimator/angle_metrics.h"
+#include "estimator/orientation_model.h"
+#include "estimator/sample_set.h"
+
+namespace berrysynth::estimator {
+
+struct SpeedReport {
+    // Network time for one crop already in memory (tensor in, unit vector out): the median over
+    // repeated single-crop calls, with one torch thread (fastest at batch 1, reference/estimator.md).
+    double ms_per_sample_batch1 = 0;
+    int threads_batch1 = 1;
+    double samples_per_s_batch64 = 0;  // with threads_batch64 torch threads
+    int threads_batch64 = 1;
+};
+
+// Leaves the torch thread count at threads_batch64.
+SpeedReport MeasureSpeed(const OrientationModel& model, const SampleSet& set, int threads_batch64);
+
+struct Evaluation {
+    std::vector<Eigen::Vector3d> predicted;  // camera frame, unit, one per sample
+    std::vector<double> errors_deg;
+    ErrorSummary summary;
+    SpeedReport speed;
+};
+
+Evaluation Evaluate(const OrientationModel& model, const SampleSet& set, int threads);
+
+// DIR/predictions.json, DIR/metrics.json, DIR/error_histogram.png, DIR/error_map.png,
+// DIR/best_worst.png. Creates DIR; throws Error (I/O) when a file cannot be written.
+void WriteEvaluation(const std::filesystem::path& dir, const OrientationModel& model,
+                     const SampleSet& set, const Evaluation& evaluation,
+                     const std::filesystem::path& dataset_dir);
+
+}  // namespace berrysynth::estimator

@@ -1,0 +1,208 @@
+#include "estimator/trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <set>
+
+#include "estimator/network.h"
+#include "scene/error.h"
+
+namespace berrysynth::estimator {
+namespace {
+
+namespace F = torch::nn::functional;
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// The crops of a batch with colour, noise and geometry jitter (Augmentation's comment).
+torch::Tensor Augment(const torch::Tensor& x, const Augmentation& a) {
+    const int64_t n = x.size(0);
+    const auto uniform = [&](std::vector<int64_t> shape, double half_width) {
+        return (torch::rand(shape) * 2 - 1) * half_width;
+    };
+    // Back to [0, 1] sRGB (crop.h normalisation), colour changes, forward again.
+    torch::Tensor colour = x.slice(1, 0, 3) * 0.25 + 0.5;
+    colour = colour * (1 + uniform({n, 1, 1, 1}, a.brightness)) * (1 + uniform({n, 3, 1, 1}, a.hue));
+    colour = colour + torch::randn_like(colour) * a.noise;
+    colour = (colour.clamp(0, 1) - 0.5) / 0.25;
+    torch::Tensor out = x.size(1) > 3 ? torch::cat({colour, x.slice(1, 3)}, 1) : colour;
+    if (a.jitter > 0) {
+        const torch::Tensor scale = 1 + uniform({n}, a.jitter);
+        const torch::Tensor shift = uniform({n, 2}, 2 * a.jitter);  // grid units: 2 = one side
+        torch::Tensor theta = torch::zeros({n, 2, 3});
+        theta.select(2, 0).select(1, 0).copy_(scale);
+        theta.select(2, 1).select(1, 1).copy_(scale);
+        theta.select(2, 2).copy_(shift);
+        const torch::Tensor grid = F::affine_grid(theta, out.sizes(), false);
+        const torch::Tensor c = F::grid_sample(out.slice(1, 0, 3), grid,
+                                               F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kZeros).align_corners(false));
+        if (out.size(1) > 3) {
+            // Nearest for depth: blending would mix holes (0) into valid depth.
+            const torch::Tensor d = F::grid_sample(out.slice(1, 3), grid,
+                                                   F::GridSampleFuncOptions().mode(torch::kNearest).padding_mode(torch::kZeros).align_corners(false));
+            out = torch::cat({c, d}, 1);
+        } else {
+            out = c;
+        }
+    }
+    return out.contiguous();
+}
+
+struct Split {
+    std::vector<int64_t> train, val;
+};
+
+// Frames, not crops, are split: berries of one frame share its light and background.
+Split SplitByFrame(const SampleSet& set, double val_split, uint64_t seed) {
+    std::vector<int64_t> frames;
+    for (const Sample& s : set.samples) frames.push_back(s.frame_index);
+    std::sort(frames.begin(), frames.end());
+    frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+    if (frames.size() < 2) {
+        ThrowBadInput("the training set has " + std::to_string(frames.size()) +
+                      " frame(s) with usable fruit; at least 2 are needed to hold out a validation split");
+    }
+    std::mt19937_64 rng(seed);
+    std::shuffle(frames.begin(), frames.end(), rng);
+    const size_t val_frames = std::clamp<size_t>(static_cast<size_t>(std::llround(val_split * frames.size())),
+                                                 1, frames.size() - 1);
+    const std::set<int64_t> val(frames.begin(), frames.begin() + static_cast<std::ptrdiff_t>(val_frames));
+    Split split;
+    for (size_t i = 0; i < set.samples.size(); ++i) {
+        (val.count(set.samples[i].frame_index) ? split.val : split.train).push_back(static_cast<int64_t>(i));
+    }
+    return split;
+}
+
+std::vector<torch::Tensor> CopyState(OrientationNet& net) {
+    std::vector<torch::Tensor> state;
+    for (const torch::Tensor& p : net->parameters()) state.push_back(p.detach().clone());
+    for (const torch::Tensor& b : net->buffers()) state.push_back(b.detach().clone());
+    return state;
+}
+
+void RestoreState(OrientationNet& net, const std::vector<torch::Tensor>& state) {
+    torch::NoGradGuard no_grad;
+    size_t k = 0;
+    for (torch::Tensor& p : net->parameters()) p.copy_(state[k++]);
+    for (torch::Tensor& b : net->buffers()) b.copy_(state[k++]);
+}
+
+}  // namespace
+
+void Train(OrientationModel& model, const SampleSet& set, const TrainOptions& options,
+           const std::function<void(const EpochReport&)>& on_epoch) {
+    BERRYSYNTH_CHECK(options.max_epochs >= 1 && options.batch_size >= 1 && options.learning_rate > 0);
+    BERRYSYNTH_CHECK(options.val_split > 0 && options.val_split < 1);
+    BERRYSYNTH_CHECK(set.config.modality == model.config().modality &&
+                     set.config.crop.input_size_px == model.config().crop.input_size_px);
+    const Clock::time_point start = Clock::now();
+    OrientationModel::Impl& impl = model.impl();
+    OrientationNet& net = impl.net;
+    const Split split = SplitByFrame(set, options.val_split, options.seed);
+
+    const int64_t n = static_cast<int64_t>(set.samples.size());
+    const int64_t c = set.Channels(), s = set.config.crop.input_size_px;
+    const torch::Tensor data = torch::from_blob(const_cast<float*>(set.pixels.data()), {n, c, s, s}, torch::kFloat32);
+    torch::Tensor labels = torch::empty({n, 3}, torch::kFloat32);
+    for (int64_t i = 0; i < n; ++i) {
+        const Eigen::Vector3d t = (set.samples[i].ray_from_camera * set.samples[i].stem_to_tip).normalized();
+        for (int k = 0; k < 3; ++k) labels[i][k] = static_cast<float>(t[k]);
+    }
+    const torch::Tensor val_index = torch::tensor(split.val, torch::kInt64);
+    const torch::Tensor val_x = data.index_select(0, val_index);
+    const torch::Tensor val_y = labels.index_select(0, val_index);
+
+    torch::manual_seed(options.seed + 1);  // augmentation and dropout draws
+    double learning_rate = options.learning_rate;
+    torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(learning_rate));
+    std::mt19937_64 order_rng(options.seed + 2);
+    std::vector<int64_t> order = split.train;
+
+    std::vector<torch::Tensor> best_state = CopyState(net);
+    double best_val_loss = std::numeric_limits<double>::infinity(), best_val_mean_deg = 0;
+    int best_epoch = 0, since_best = 0, since_lr = 0, epoch = 0;
+    while (epoch < options.max_epochs && since_best < options.patience) {
+        ++epoch;
+        const Clock::time_point epoch_start = Clock::now();
+        net->train();
+        std::shuffle(order.begin(), order.end(), order_rng);
+        double loss_sum = 0;
+        for (size_t b = 0; b < order.size(); b += options.batch_size) {
+            const size_t end = std::min(order.size(), b + options.batch_size);
+            const torch::Tensor index = torch::tensor(std::vector<int64_t>(order.begin() + b, order.begin() + end), torch::kInt64);
+            torch::Tensor x = data.index_select(0, index);
+            if (options.augmentation.enabled) x = Augment(x, options.augmentation);
+            optimizer.zero_grad();
+            const torch::Tensor loss = OrientationLoss(net->forward(x), labels.index_select(0, index));
+            loss.backward();
+            optimizer.step();
+            loss_sum += loss.item<double>() * static_cast<double>(end - b);
+        }
+        const double train_seconds = SecondsSince(epoch_start);
+
+        net->eval();
+        double val_loss = 0, val_angle_sum = 0;
+        {
+            torch::NoGradGuard no_grad;
+            for (int64_t b = 0; b < val_x.size(0); b += 256) {
+                const int64_t end = std::min<int64_t>(val_x.size(0), b + 256);
+                const torch::Tensor p = NormaliseOrientation(net->forward(val_x.slice(0, b, end)));
+                const torch::Tensor cosine = (p * val_y.slice(0, b, end)).sum(1).clamp(-1, 1);
+                val_loss += ((1 - cosine) / 2).sum().item<double>();
+                val_angle_sum += torch::acos(cosine.to(torch::kFloat64)).sum().item<double>();
+            }
+        }
+        val_loss /= static_cast<double>(split.val.size());
+        const double val_mean_deg = val_angle_sum / static_cast<double>(split.val.size()) * 180 / std::numbers::pi;
+
+        EpochReport report;
+        report.epoch = epoch;
+        report.max_epochs = options.max_epochs;
+        report.train_loss = loss_sum / static_cast<double>(order.size());
+        report.val_loss = val_loss;
+        report.val_mean_deg = val_mean_deg;
+        report.learning_rate = learning_rate;
+        report.train_samples_per_s = static_cast<double>(order.size()) / train_seconds;
+        if (val_loss < best_val_loss) {
+            best_val_loss = val_loss;
+            best_val_mean_deg = val_mean_deg;
+            best_epoch = epoch;
+            best_state = CopyState(net);
+            since_best = since_lr = 0;
+            report.best = true;
+        } else {
+            ++since_best;
+            if (options.lr_patience > 0 && ++since_lr >= options.lr_patience) {
+                learning_rate /= 2;
+                for (auto& group : optimizer.param_groups()) {
+                    static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
+                }
+                since_lr = 0;
+            }
+        }
+        report.seconds = SecondsSince(epoch_start);
+        if (on_epoch) on_epoch(report);
+    }
+    RestoreState(net, best_state);
+    net->eval();
+    impl.Invalidate();
+
+    ModelInfo& info = model.info();
+    info.coverage = Coverage{};
+    for (int64_t i : split.train) info.coverage.Add(set.samples[i].azimuth_deg, set.samples[i].elevation_deg);
+    info.camera = set.camera;
+    info.train_samples = static_cast<int64_t>(split.train.size());
+    info.val_samples = static_cast<int64_t>(split.val.size());
+    info.epochs_run = epoch;
+    info.best_epoch = best_epoch;
+    info.best_val_loss = best_val_loss;
+    info.best_val_mean_deg = best_val_mean_deg;
+    info.train_seconds = SecondsSince(start);
+}
+
+}  // namespace berrysynth::estimator

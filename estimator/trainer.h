@@ -1,0 +1,54 @@
+// Training as in the paper: Adam on (1 - cos phi) / 2, a validation split, early stopping on the
+// validation loss, the best epoch's weights kept.
+//
+// Deterministic for a seed: initial weights (torch::manual_seed), the split, the batch order and
+// augmentation draw from the seed only. With one torch thread two runs give bit-identical models;
+// with more, oneDNN's parallel reductions may differ in the last bits (measured: see
+// tests/estimator/trainer_test.cpp), which early stopping can amplify into a different best epoch.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+
+#include "estimator/orientation_model.h"
+#include "estimator/sample_set.h"
+
+namespace berrysynth::estimator {
+
+// Optional augmentation of training crops (off by default, as in the paper). Each is drawn
+// per sample and per epoch from the training seed.
+struct Augmentation {
+    bool enabled = false;
+    double brightness = 0.2;  // colour scaled by U(1 - b, 1 + b)
+    double hue = 0.05;        // each colour channel scaled by U(1 - h, 1 + h): a small hue/tint shift
+    double noise = 0.03;      // Gaussian pixel noise, std in units of the sRGB range [0, 1]
+    double jitter = 0.05;     // crop shifted by up to +-jitter of its side and scaled by 1 +- jitter
+};
+
+struct TrainOptions {
+    int max_epochs = 60;
+    int batch_size = 32;
+    double learning_rate = 1e-3;
+    double val_split = 0.1;  // fraction of frames (not crops) held out, so no frame is in both
+    int patience = 8;        // stop after this many epochs without a lower validation loss
+    // Halve the learning rate after this many epochs without improvement (0: never).
+    int lr_patience = 3;
+    uint64_t seed = 1;
+    Augmentation augmentation;
+};
+
+struct EpochReport {
+    int epoch = 0, max_epochs = 0;
+    double train_loss = 0, val_loss = 0, val_mean_deg = 0;
+    double learning_rate = 0;
+    double seconds = 0, train_samples_per_s = 0;
+    bool best = false;
+};
+
+// Trains `model` (fresh from OrientationModel(config, seed)) on `set`, reporting each epoch, and
+// leaves it with the weights of the epoch of lowest validation loss. Fills model.info().
+// A set too small to split (fewer than 2 frames with fruit) throws Error (bad input).
+void Train(OrientationModel& model, const SampleSet& set, const TrainOptions& options,
+           const std::function<void(const EpochReport&)>& on_epoch = {});
+
+}  // namespace berrysynth::estimator

@@ -1,0 +1,56 @@
+#include "exporters/merge.h"
+
+#include <algorithm>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "exporters/coco_json.h"
+#include "exporters/dataset_writer.h"
+#include "scene/error.h"
+
+namespace berrysynth::exporters {
+namespace fs = std::filesystem;
+
+void MergeDatasets(const std::vector<fs::path>& shards, const fs::path& out) {
+    if (shards.empty()) ThrowBadInput("merge needs at least one dataset");
+    std::error_code ec;
+    if (fs::exists(out, ec) && !fs::is_empty(out, ec)) ThrowBadInput(out.string() + ": the output folder already holds files; choose an empty one");
+    Dataset merged;
+    std::map<int64_t, fs::path> owner;  // frame index -> shard
+    for (const fs::path& shard : shards) {
+        if (!fs::is_regular_file(shard / "annotations.json")) {
+            ThrowBadInput(shard.string() + ": no annotations.json: the shard is unfinished; complete it with render --resume first");
+        }
+        Dataset d = ReadDataset(shard);
+        if (&shard == &shards.front()) {
+            merged.info = d.info;
+        } else if (d.info.scene_spec_sha256 != merged.info.scene_spec_sha256 || d.info.seed != merged.info.seed) {
+            ThrowBadInput(shard.string() + ": was rendered from a different spec or seed than " + shards.front().string() +
+                          " (scene_spec_sha256 or seed differ); merge only shards of one run");
+        }
+        for (FrameRecord& f : d.frames) {
+            const auto [it, fresh] = owner.emplace(f.image.frame_index, shard);
+            if (!fresh) {
+                ThrowBadInput(shard.string() + ": frame " + std::to_string(f.image.frame_index) + " is also in " + it->second.string() + "; shards must not overlap");
+            }
+            merged.frames.push_back(std::move(f));
+        }
+    }
+    std::sort(merged.frames.begin(), merged.frames.end(),
+              [](const FrameRecord& a, const FrameRecord& b) { return a.image.frame_index < b.image.frame_index; });
+    for (const char* sub : {"rgb", "depth", "instances"}) {
+        fs::create_directories(out / sub, ec);
+        if (ec) ThrowIo("cannot create " + (out / sub).string() + ": " + ec.message());
+    }
+    for (const FrameRecord& f : merged.frames) {
+        const fs::path& from = owner[f.image.frame_index];
+        for (const std::string& name : {f.image.file_name, f.image.depth_file_name, f.image.instances_file_name}) {
+            fs::copy_file(from / name, out / name, fs::copy_options::overwrite_existing, ec);
+            if (ec) ThrowIo("cannot copy " + (from / name).string() + " to " + out.string() + ": " + ec.message());
+        }
+    }
+    WriteFileAtomically(out / "scene.yaml", ReadFile(shards.front() / "scene.yaml"));
+    WriteFileAtomically(out / "annotations.json", DatasetToJson(merged));
+}
+
+}  // namespace berrysynth::exporters

@@ -1,0 +1,136 @@
+// The RealSense D4xx stereo depth model: what the camera would measure, given the ideal depth.
+//
+// Facts and formulas: reference/camera_and_formats.md §2. The depth stream is registered to the
+// left IR imager; the right imager sits at +baseline along the optical x axis. For a left pixel
+// (u, v) of ideal depth Z the disparity is d = f·B / Z, and its match in the right image lies at
+// u − d. The model, in order, per pixel:
+//
+//   1. no surface (Z = 0)                                                        → 0
+//   2. nearer than Min-Z: d > disparity_shift_px + disparity_search_px (126)     → 0
+//   3. invalid band: u − d < 0 (the point lies outside the right image)          → 0
+//   4. occlusion shadow: the right imager's ideal depth at u − d is nearer than Z by more than
+//      lr_tolerance_px of disparity (left-right consistency; a second cast from the right pose)
+//                                                                                → 0
+//   5. depth discontinuity (a second difference of disparity through the pixel above
+//      edge_threshold_px): dropped with edge_dropout_probability, else, with
+//      flying_pixel_probability, a random mix of the nearest and farthest disparity around it
+//      ("flying pixel")
+//   6. random speckle dropout; extra dropout on dark and on specular (saturated) pixels
+//   7. disparity noise d' = d + N(0, s²), s = subpixel_px (× the dark / specular factors), then
+//      quantised to disparity_step_px
+//   8. d' outside [disparity_shift_px, disparity_shift_px + disparity_search_px], or
+//      Z' = f·B / d' beyond max_range_m                                          → 0
+//
+// Output: CV_32F metres, 0 = invalid, the same grid as the input (not yet rounded to the depth
+// unit: the exporter's 16-bit conversion does that). Every random draw comes from
+// `seed` through scene::Rng, one independent stream per pixel, so a frame reproduces exactly and
+// changing one probability does not reshuffle the noise of the other pixels.
+#pragma once
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+
+#include "scene/camera.h"
+#include "scene/camera_presets.h"
+#include "scene/frame.h"
+
+namespace berrysynth::renderer {
+
+class RayCaster;
+
+struct StereoDepthParams {
+    bool enabled = true;   // false: the ideal depth comes back unchanged (spec `noise: none`)
+    double fx_px = 433.0;  // the depth stream's focal length (the disparity's pixel unit)
+    double baseline_m = 0.05;
+
+    // Noise in disparity. 0.08 px: Intel's recommended subpixel RMS for a well-calibrated unit
+    // (librealsense issue #3904); σ_Z = Z²·s / (f·B) follows.
+    double subpixel_px = 0.08;
+    // The D4's disparity has 5 fractional bits: librealsense src/proc/disparity-transform.cpp
+    // ("fractional_bits = 5", the Disparity32 unit is 1/32 px). 0: no quantisation.
+    double disparity_step_px = 1.0 / 32;
+
+    // Min-Z = f·B / (shift + search); the search range is fixed at 126 px (§2.3).
+    int disparity_search_px = 126;
+    double disparity_shift_px = 0;
+    double max_range_m = 10.0;
+
+    bool invalid_band = true;
+    bool occlusion = true;  // needs StereoDepthInput::right_depth_m
+    // The right image must see something nearer by this much disparity to count as occluding:
+    // below a pixel a block matcher cannot tell the two surfaces apart anyway (our choice).
+    double lr_tolerance_px = 1.0;
+
+    // Discontinuities: the largest |d(-1) - 2 d(0) + d(+1)| through a pixel (horizontal,
+    // vertical, diagonal; px) above which it is an edge. Zero on any plane, so slanted ground
+    // stays whole.
+    double edge_threshold_px = 1.0;
+    double edge_dropout_probability = 0.35;
+    double flying_pixel_probability = 0.25;  // of the edge pixels that are not dropped
+
+    double speckle_dropout_probability = 0.003;
+
+    // Brightness (Rec. 601 luma of StereoDepthInput::color_bgr, 0-255) as a proxy for the IR
+    // image's texture: the colour render is what we have, the IR render is not (our choice).
+    int dark_luma = 20;  // at or below: dark
+    double dark_dropout_probability = 0.3;
+    double dark_subpixel_factor = 2.0;
+    int specular_luma = 250;  // at or above: saturated highlight
+    double specular_dropout_probability = 0.5;
+    double specular_subpixel_factor = 3.0;
+
+    // Everything off: the model returns the ideal depth unchanged (spec `noise: none`).
+    static StereoDepthParams Off();
+    // Defaults above with the camera's geometry: fx of the depth stream, baseline, search range,
+    // max range.
+    static StereoDepthParams ForRealSense(const scene::RealSenseCamera& camera,
+                                          const scene::CameraIntrinsics& depth_stream);
+};
+
+struct StereoDepthInput {
+    cv::Mat left_depth_m;   // CV_32F, ideal z-depth of the left imager (depth stream); 0 = none
+    cv::Mat right_depth_m;  // CV_32F, same size, ideal z-depth from the right imager's pose;
+                            // may stay empty when params.occlusion is false
+    cv::Mat color_bgr;      // optional CV_8UC3 seen from the left imager: dark/specular dropout
+};
+
+// Why a pixel has no depth (for tests and pictures).
+enum class DepthInvalid : uint8_t {
+    kValid = 0,
+    kNoSurface,
+    kBand,
+    kOccluded,
+    kEdge,
+    kSpeckle,
+    kDark,
+    kSpecular,
+    kTooNear,  // nearer than Min-Z (disparity beyond the search range)
+    kTooFar,   // beyond max_range_m, or disparity below the shift
+};
+
+struct StereoDepthResult {
+    cv::Mat depth_m;  // CV_32F metres, 0 = invalid
+    cv::Mat reason;   // CV_8U DepthInvalid per pixel
+};
+
+StereoDepthResult ApplyStereoDepthModel(const StereoDepthInput& input,
+                                        const StereoDepthParams& params, uint64_t seed);
+
+// The frame seen by the right IR imager: the same scene from world_from_camera translated by
+// +baseline_m along the camera's x axis, same intrinsics.
+scene::FrameDescription RightImagerFrame(const scene::FrameDescription& left_frame,
+                                         double baseline_m);
+// Its ideal depth (CV_32F), cast with `caster`.
+cv::Mat CastRightImagerDepth(RayCaster& caster, const scene::FrameDescription& left_frame,
+                             double baseline_m);
+
+// The whole model for a frame rendered from the depth stream's pose (left_frame's camera is the
+// depth stream, zero distortion): casts the right view (skipped when the model is off or the
+// occlusion test is) and applies the model to that render's ray-cast depth and colour. Pass the
+// frame's own seed (FrameDescription::seed); the model salts it, so its draws do not repeat the
+// sampler's.
+StereoDepthResult SimulateStereoDepth(RayCaster& caster, const scene::FrameDescription& left_frame,
+                                      const cv::Mat& left_depth_m, const cv::Mat& color_bgr,
+                                      const StereoDepthParams& params, uint64_t seed);
+
+}  // namespace berrysynth::renderer

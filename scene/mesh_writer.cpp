@@ -1,0 +1,150 @@
+#include "scene/mesh_writer.h"
+
+#include <algorithm>
+#include <bit>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+#include "scene/error.h"
+
+namespace berrysynth::scene {
+namespace {
+
+uint8_t EncodeSrgb8(float linear) {
+    const double c = std::clamp(static_cast<double>(linear), 0.0, 1.0);
+    const double s = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
+    return static_cast<uint8_t>(std::lround(255.0 * s));
+}
+
+double EncodeSrgb(float linear) { return EncodeSrgb8(linear) / 255.0; }
+
+// Little-endian bytes whatever the host order, so the header's promise holds everywhere.
+void PutU32(std::vector<char>& out, uint32_t v) {
+    for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+}
+void PutF32(std::vector<char>& out, float v) { PutU32(out, std::bit_cast<uint32_t>(v)); }
+
+void CheckMesh(const Mesh& mesh) {
+    BERRYSYNTH_CHECK(mesh.normals.size() == mesh.positions.size());
+    BERRYSYNTH_CHECK(mesh.colors.size() == mesh.positions.size());
+    BERRYSYNTH_CHECK(mesh.uvs.empty() || mesh.uvs.size() == mesh.positions.size());
+    const int n = static_cast<int>(mesh.positions.size());
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+        BERRYSYNTH_CHECK(t.minCoeff() >= 0 && t.maxCoeff() < n);
+    }
+}
+
+[[noreturn]] void Fail(const std::filesystem::path& path, const std::string& reason) {
+    ThrowIo("cannot write " + path.string() + ": " + reason);
+}
+
+// Writes header and body to path + ".tmp", then renames it over `path`; the temporary never
+// outlives a failure.
+void WriteAtomically(const std::filesystem::path& path, std::string_view header,
+                     std::string_view body) {
+    std::filesystem::path tmp = path;
+    tmp += ".tmp";
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (f == nullptr) Fail(path, std::strerror(errno));
+    // fwrite with an empty view would pass a null pointer, which the C library may not accept.
+    auto put = [f](std::string_view bytes) {
+        return bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+    };
+    errno = 0;
+    const bool written = put(header) && put(body);
+    int err = errno;
+    const bool closed = std::fclose(f) == 0;
+    if (written && !closed) err = errno;
+    if (!written || !closed) {
+        std::error_code ignored;
+        std::filesystem::remove(tmp, ignored);
+        Fail(path, err != 0 ? std::strerror(err) : "write failed");
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) {
+        std::error_code ignored;
+        std::filesystem::remove(tmp, ignored);
+        Fail(path, ec.message());
+    }
+}
+
+}  // namespace
+
+void WritePly(const Mesh& mesh, const std::filesystem::path& path, double scale) {
+    CheckMesh(mesh);
+    BERRYSYNTH_CHECK(std::isfinite(scale) && scale > 0.0);
+    const std::string header =
+        "ply\n"
+        "format binary_little_endian 1.0\n"
+        "comment berrysynth\n"
+        "element vertex " +
+        std::to_string(mesh.positions.size()) +
+        "\n"
+        "property float x\nproperty float y\nproperty float z\n"
+        "property float nx\nproperty float ny\nproperty float nz\n"
+        "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+        "element face " +
+        std::to_string(mesh.triangles.size()) +
+        "\n"
+        "property list uchar int vertex_indices\n"
+        "end_header\n";
+    std::vector<char> body;
+    body.reserve(mesh.positions.size() * 27 + mesh.triangles.size() * 13);
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+        const Eigen::Vector3f x = (mesh.positions[i].cast<double>() * scale).cast<float>();
+        for (int k = 0; k < 3; ++k) PutF32(body, x[k]);
+        for (int k = 0; k < 3; ++k) PutF32(body, mesh.normals[i][k]);
+        for (int k = 0; k < 3; ++k)
+            body.push_back(static_cast<char>(EncodeSrgb8(mesh.colors[i][k])));
+    }
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+        body.push_back(3);
+        for (int k = 0; k < 3; ++k) PutU32(body, static_cast<uint32_t>(t[k]));
+    }
+    WriteAtomically(path, header, std::string_view(body.data(), body.size()));
+}
+
+void WriteObj(const Mesh& mesh, const std::filesystem::path& path) {
+    CheckMesh(mesh);
+    std::string text = "# berrysynth\n";
+    text.reserve(mesh.positions.size() * 120 + mesh.triangles.size() * 40);
+    char line[256];
+    // %.9g keeps every float exactly; the colours need no more than 8 bits.
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+        const Eigen::Vector3f& x = mesh.positions[i];
+        const Eigen::Vector3f& c = mesh.colors[i];
+        std::snprintf(line, sizeof line, "v %.9g %.9g %.9g %.4f %.4f %.4f\n", x.x(), x.y(), x.z(),
+                      EncodeSrgb(c.x()), EncodeSrgb(c.y()), EncodeSrgb(c.z()));
+        text += line;
+    }
+    for (const Eigen::Vector3f& n : mesh.normals) {
+        std::snprintf(line, sizeof line, "vn %.7g %.7g %.7g\n", n.x(), n.y(), n.z());
+        text += line;
+    }
+    for (const Eigen::Vector2f& uv : mesh.uvs) {
+        std::snprintf(line, sizeof line, "vt %.7g %.7g\n", uv.x(), uv.y());
+        text += line;
+    }
+    const bool has_uv = !mesh.uvs.empty();
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+        const Eigen::Vector3i v = t + Eigen::Vector3i::Ones();
+        if (has_uv) {
+            std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d\n", v[0], v[0], v[0],
+                          v[1], v[1], v[1], v[2], v[2], v[2]);
+        } else {
+            std::snprintf(line, sizeof line, "f %d//%d %d//%d %d//%d\n", v[0], v[0], v[1], v[1],
+                          v[2], v[2]);
+        }
+        text += line;
+    }
+    WriteAtomically(path, text, {});
+}
+
+}  // namespace berrysynth::scene

@@ -1,0 +1,11 @@
+# All fruit counts are 0: every frame would be empty.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - procedural: {shape: conical}
+    position: [0, 0, 0.1]
+    count: 0
+  - procedural: {shape: globose}
+    position: [0.05, 0, 0.1]
+    count: {uniform: [0, 0]}

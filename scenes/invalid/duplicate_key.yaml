@@ -1,0 +1,7 @@
+# Duplicate key: camera.intrinsics gives width twice.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60, width: 32}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - procedural: {shape: conical}
+    position: [0, 0, 0.1]

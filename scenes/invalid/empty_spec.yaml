@@ -1,0 +1,1 @@
+# Empty spec: only this comment, no sections.

@@ -1,0 +1,8 @@
+# Fruit with both mesh and procedural: keep one.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - mesh: ../../assets/strawberry/conical_01.ply
+    procedural: {shape: conical}
+    position: [0, 0, 0.1]

@@ -1,0 +1,9 @@
+# Point light with a direction: a point light has a position only.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+lights:
+  - {type: point, position: [0, 0, 1], direction: [0, 0, -1]}
+fruit:
+  - procedural: {shape: conical}
+    position: [0, 0, 0.1]

@@ -1,0 +1,8 @@
+# Absurd size: 10^8 fruit in one group, above the limit of 2000 per frame.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - procedural: {shape: conical}
+    position: [0, 0, 0.1]
+    count: 100000000

@@ -1,0 +1,11 @@
+# Absurd size: two groups of 1500 fruit, together above the limit of 2000 per frame.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - procedural: {shape: conical}
+    position: [0, 0, 0.1]
+    count: 1500
+  - procedural: {shape: globose}
+    position: [0, 0, 0.2]
+    count: {uniform: [1000, 1500]}

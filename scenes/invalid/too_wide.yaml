@@ -1,0 +1,7 @@
+# Absurd size: an image 100000 px wide, above the limit of 16384.
+camera:
+  intrinsics: {width: 100000, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - procedural: {shape: conical}
+    position: [0, 0, 0.1]

@@ -1,0 +1,8 @@
+# Uniform with low > high: spin_deg's range is reversed.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - procedural: {shape: conical}
+    position: [0, 0, 0.1]
+    spin_deg: {uniform: [360, 0]}

@@ -1,0 +1,9 @@
+# Unknown light type: 'spot' is not a light berrysynth has.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+lights:
+  - {type: spot, position: [0, 0, 1]}
+fruit:
+  - procedural: {shape: conical}
+    position: [0, 0, 0.1]

@@ -1,0 +1,8 @@
+# Unknown key with no close match at the top level: 'colour_space' is not a spec section.
+colour_space: srgb
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - procedural: {shape: conical}
+    position: [0, 0, 0.1]

@@ -1,0 +1,7 @@
+# Wrong shape: the look_at eye has two components, not three.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3], target: [0, 0, 0.1]}
+fruit:
+  - procedural: {shape: conical}
+    position: [0, 0, 0.1]

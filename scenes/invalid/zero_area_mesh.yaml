@@ -1,0 +1,9 @@
+# Mesh with zero-area triangles only: every face of meshes/zero_area.obj is degenerate.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - mesh: meshes/zero_area.obj
+    stem: [0, 0, 0]
+    tip: [0, 0, -0.03]
+    position: [0, 0, 0.1]
