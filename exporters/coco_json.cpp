@@ -80,6 +80,7 @@ Json ImageToJson(const ImageRecord& im) {
                 {"height", im.height},
                 {"depth_file_name", im.depth_file_name},
                 {"depth_unit_m", im.depth_unit_m},
+                {"depth_model", im.depth_model},
                 {"instances_file_name", im.instances_file_name},
                 {"frame_index", im.frame_index},
                 {"seed", im.seed},
@@ -149,6 +150,7 @@ ImageRecord ImageFromJson(const In& in) {
     im.height = in.Get<int>("height");
     im.depth_file_name = in.Get<std::string>("depth_file_name");
     im.depth_unit_m = in.Get<double>("depth_unit_m");
+    im.depth_model = in.Get<std::string>("depth_model");
     im.instances_file_name = in.Get<std::string>("instances_file_name");
     im.frame_index = in.Get<int64_t>("frame_index");
     im.seed = in.Get<uint64_t>("seed");

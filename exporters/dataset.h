@@ -60,6 +60,7 @@ struct ImageRecord {
     std::string file_name, depth_file_name, instances_file_name;
     int width = 0, height = 0;
     double depth_unit_m = 0.001;
+    std::string depth_model = "ideal";  // "ideal" or "realsense_stereo" (noise, holes)
     int64_t frame_index = 0;
     uint64_t seed = 0;
     scene::CameraIntrinsics camera;

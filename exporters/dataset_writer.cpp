@@ -95,6 +95,13 @@ DatasetWriter::DatasetWriter(fs::path dir, OutputMode mode, const RunManifest& m
             if (entry.path().extension() == ".json") done_.insert(std::stoll(entry.path().stem().string()));
             if (entry.path().extension() == ".tmp") fs::remove(entry.path());
         }
+        // A kill mid-write leaves a half-written image or index; its frame is rendered again.
+        for (const char* sub : {"rgb", "depth", "instances"}) {
+            for (const auto& entry : fs::directory_iterator(dir_ / sub, ec)) {
+                if (entry.path().extension() == ".tmp") fs::remove(entry.path(), ec);
+            }
+        }
+        fs::remove(dir_ / "annotations.json.tmp", ec);
     } else if (exists && !fs::is_empty(dir_)) {
         if (mode == OutputMode::kNew) {
             ThrowBadInput(dir_.string() + ": the output folder already holds files; pass --resume to continue an interrupted run, --force to replace berrysynth's files, or choose another folder");

@@ -133,7 +133,9 @@ private:
                     Report(file, a.id, name + " keypoint visibility: expected " + std::to_string(expected[k].visibility) + ", found " + std::to_string(found.visibility));
                 }
             }
-            CheckDepthOnFruit(a, ids, depth);
+            // Modelled stereo depth has flying pixels and noise by design: only ideal depth must
+            // lie exactly on the fruit.
+            if (im.depth_model == "ideal") CheckDepthOnFruit(a, ids, depth);
         }
     }
 

@@ -3,6 +3,7 @@
 #include "renderer/gl_context.h"
 #include "renderer/rasterizer.h"
 #include "renderer/ray_caster.h"
+#include "renderer/stereo_depth.h"
 #include "scene/error.h"
 
 namespace berrysynth::renderer {
@@ -19,6 +20,13 @@ RenderedFrame Renderer::Render(const scene::FrameDescription& frame) {
     RenderedFrame out;
     rasterizer_->Draw(frame, out.color_bgr, out.raster_depth_m);
     ray_caster_->Cast(frame, out.instance_ids, out.depth_m);
+    if (frame.stereo_depth) {
+        // The depth is modelled as the colour imager's own stereo pair (an aligned stream): the
+        // depth-colour offset of the unit is not applied yet.
+        out.depth_m = SimulateStereoDepth(*ray_caster_, frame, out.depth_m, out.color_bgr,
+                                          StereoDepthParams::ForRealSense(*frame.stereo_depth, frame.camera), frame.seed)
+                          .depth_m;
+    }
     out.silhouettes = ray_caster_->FruitSilhouettes(frame);
     return out;
 }

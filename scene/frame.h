@@ -9,6 +9,7 @@
 
 #include "scene/asset_library.h"
 #include "scene/camera.h"
+#include "scene/camera_presets.h"
 
 namespace berrysynth::scene {
 
@@ -38,6 +39,8 @@ struct FrameDescription {
     Eigen::Vector3f ambient_ground{0, 0, 0};
     std::vector<Light> lights;
     std::vector<Instance> instances;
+    // Set when the depth goes through the RealSense stereo model (sensor.depth_noise).
+    std::optional<RealSenseCamera> stereo_depth;
 };
 
 // The OpenCV camera (x right, y down, z forward) at `eye` looking at `target` with `up` up.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "scene/camera.h"
+#include "scene/camera_presets.h"
 #include "scene/error.h"
 #include "scene/spec/scalar.h"
 
@@ -36,6 +37,7 @@ struct OrbitSpec {
 
 struct CameraSpec {
     CameraIntrinsics intrinsics;
+    std::optional<RealSenseCamera> realsense;  // set by `preset`: the stereo facts of the unit
     std::optional<LookAtSpec> look_at;  // exactly one of look_at and orbit
     std::optional<OrbitSpec> orbit;
     FileLoc loc;
@@ -112,6 +114,13 @@ struct FruitSpec {
     FileLoc loc;
 };
 
+struct SensorSpec {
+    // `realsense`: the stereo depth model of renderer/stereo_depth.h (needs camera.preset);
+    // `none`: ideal depth, as the paper rendered it.
+    bool realsense_depth = false;
+    FileLoc loc;
+};
+
 struct OutputSpec {
     std::string image_format = "png";  // png | jpg
     int jpeg_quality = 95;
@@ -126,6 +135,7 @@ struct SceneSpec {
     AmbientSpec ambient;
     std::vector<LightSpec> lights;
     std::vector<FruitSpec> fruit;
+    SensorSpec sensor;
     OutputSpec output;
     std::string source_yaml;  // the spec's text with includes resolved, for ResolvedSpecYaml
 };

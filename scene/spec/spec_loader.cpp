@@ -240,10 +240,27 @@ CameraIntrinsics ReadIntrinsics(const Reader& r, const YAML::Node& node) {
 }
 
 CameraSpec ReadCamera(const Reader& r, const YAML::Node& node) {
-    r.ExpectMap(node, "camera", {"intrinsics", "look_at", "orbit"});
+    r.ExpectMap(node, "camera", {"intrinsics", "preset", "look_at", "orbit"});
     CameraSpec c;
     c.loc = r.Loc(node);
-    c.intrinsics = ReadIntrinsics(r, Required(r, node, "intrinsics", "camera"));
+    if (node["intrinsics"] && node["preset"]) r.Fail(node["preset"], "camera has both intrinsics and preset; keep one");
+    if (const YAML::Node preset = node["preset"]) {
+        r.ExpectMap(preset, "camera.preset", {"camera", "width", "height"});
+        const std::string name = r.String(Required(r, preset, "camera", "camera.preset"), "camera.preset.camera");
+        const int width = static_cast<int>(r.Integer(Required(r, preset, "width", "camera.preset"), "camera.preset.width", 1, 16384));
+        const int height = static_cast<int>(r.Integer(Required(r, preset, "height", "camera.preset"), "camera.preset.height", 1, 16384));
+        const auto found = FindRealSensePreset(name, width, height);
+        if (!found) {
+            std::string sizes;
+            for (const auto& [w, h] : RealSenseResolutions()) sizes += (sizes.empty() ? "" : ", ") + std::to_string(w) + "x" + std::to_string(h);
+            r.Fail(preset, "unknown RealSense preset " + name + " " + std::to_string(width) + "x" + std::to_string(height) + " (cameras: " + JoinKeys(RealSenseCameraNames()) + "; sizes: " + sizes + ")");
+        }
+        c.intrinsics = found->color;
+        c.realsense = found->camera;
+    } else {
+        c.intrinsics = ReadIntrinsics(r, Required(r, node, "intrinsics", "camera (or give 'preset')"));
+        if (const auto problem = IntrinsicsProblem(c.intrinsics)) r.Fail(node["intrinsics"], *problem);
+    }
     if (node["look_at"] && node["orbit"]) r.Fail(node["orbit"], "camera has both look_at and orbit; keep one");
     if (const YAML::Node look = node["look_at"]) {
         r.ExpectMap(look, "camera.look_at", {"eye", "target", "up"});
@@ -466,10 +483,10 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
         ThrowAt({name.string(), e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg);
     }
     if (!root || root.IsNull()) ThrowAt({name.string(), 1, 1}, "the spec is empty; see docs/scene-spec.md");
-    r.ExpectMap(root, "the spec", {"include", "seed", "frames", "camera", "background", "ambient", "lights", "fruit", "output"});
+    r.ExpectMap(root, "the spec", {"include", "seed", "frames", "camera", "background", "ambient", "lights", "fruit", "sensor", "output"});
 
     SceneSpec spec;
-    YAML::Node resolved = root;
+    YAML::Emitter resolved;  // this file's YAML, or the base's with this file's sections put in
     if (const YAML::Node inc = root["include"]) {
         const std::filesystem::path path = name.parent_path() / r.String(inc, "include");
         const std::filesystem::path canonical = std::filesystem::weakly_canonical(path);
@@ -482,10 +499,14 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
         include_stack.push_back(canonical);
         spec = Parse(ReadSpecText(path, path.string() + ": cannot read the included spec"), path, include_stack);
         include_stack.pop_back();
-        resolved = YAML::Load(spec.source_yaml);
+        // A fresh node, never assigned from `root`: yaml-cpp's Node assignment aliases.
+        YAML::Node merged = YAML::Load(spec.source_yaml);
         for (const auto& entry : root) {
-            if (entry.first.as<std::string>() != "include") resolved[entry.first.as<std::string>()] = entry.second;
+            if (entry.first.as<std::string>() != "include") merged[entry.first.as<std::string>()] = entry.second;
         }
+        resolved << merged;
+    } else {
+        resolved << root;
     }
     spec.file = name;
     if (root["seed"]) spec.seed = static_cast<uint64_t>(r.Integer(root["seed"], "seed", 0, (int64_t{1} << 53)));
@@ -514,6 +535,18 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
         }
         if (most < 1) r.Fail(fruit, "every fruit count is 0: a dataset needs at least one fruit to annotate; raise a fruit[].count above 0");
     }
+    if (const YAML::Node sensor = root["sensor"]) {
+        r.ExpectMap(sensor, "sensor", {"depth_noise"});
+        spec.sensor.loc = r.Loc(sensor);
+        if (const YAML::Node noise = sensor["depth_noise"]) {
+            const std::string v = r.String(noise, "sensor.depth_noise");
+            if (v != "none" && v != "realsense") r.Fail(noise, "sensor.depth_noise must be none or realsense");
+            spec.sensor.realsense_depth = v == "realsense";
+        }
+    }
+    if (spec.sensor.realsense_depth && !spec.camera.realsense) {
+        ThrowAt(spec.sensor.loc, "sensor.depth_noise: realsense needs camera.preset (the stereo baseline comes from the camera model)");
+    }
     if (const YAML::Node out = root["output"]) {
         r.ExpectMap(out, "output", {"image_format", "jpeg_quality"});
         if (out["image_format"]) {
@@ -524,9 +557,7 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
         }
         if (out["jpeg_quality"]) spec.output.jpeg_quality = static_cast<int>(r.Integer(out["jpeg_quality"], "output.jpeg_quality", 1, 100));
     }
-    YAML::Emitter emitter;
-    emitter << resolved;
-    spec.source_yaml = emitter.c_str();
+    spec.source_yaml = resolved.c_str();
     return spec;
 }
 

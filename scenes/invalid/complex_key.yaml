@@ -2,7 +2,7 @@
 camera:
   intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
   look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+ambient: {[sky, ground]: [0.5, 0.5, 0.5]}
 fruit:
   - procedural: {shape: conical}
     position: [0, 0, 0.1]
-[seed, frames]: 3

@@ -54,7 +54,7 @@ TEST(SpecLoaderTest, MissingMeshNamesThePath) {
 TEST(SpecLoaderTest, NegativeFocalLength) {
     std::string yaml = Spec();
     yaml.replace(yaml.find("fx: 50"), 6, "fx: -5");
-    EXPECT_EQ(ErrorOf(yaml), "4:43: camera.intrinsics.fx must be a focal length of at least 1 pixel (fx = width / 2 / tan(horizontal fov / 2))");
+    EXPECT_EQ(ErrorOf(yaml), "4:43: camera.intrinsics.fx must be a positive focal length in pixels");
 }
 
 TEST(SpecLoaderTest, PrincipalPointOutsideTheImage) {
@@ -79,6 +79,21 @@ TEST(SpecLoaderTest, WrongType) {
     std::string yaml = Spec();
     yaml.replace(yaml.find("frames: 2"), 9, "frames: many");
     EXPECT_EQ(ErrorOf(yaml), "2:9: frames must be a number, not 'many'");
+}
+
+}  // namespace
+}  // namespace berrysynth::scene
+
+namespace berrysynth::scene {
+namespace {
+
+TEST(SpecLoaderTest, IncludeReplacesTheSectionsTheIncludingFileGives) {
+    const SceneSpec s = LoadSceneSpec(testing::SourceDir() / "scenes" / "realsense.yaml");
+    EXPECT_EQ(s.camera.intrinsics.name.rfind("realsense_d435", 0), 0u) << s.camera.intrinsics.name;
+    EXPECT_TRUE(s.sensor.realsense_depth);
+    EXPECT_EQ(s.fruit.size(), 6u);  // inherited from demo.yaml
+    EXPECT_EQ(s.seed, 2026u);
+    EXPECT_NE(ResolvedSpecYaml(s).find("preset"), std::string::npos);
 }
 
 }  // namespace

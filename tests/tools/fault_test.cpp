@@ -1,0 +1,378 @@
+// The faults a long render meets on a shared cluster (issue 8, DESIGN.md "Errors" 6): kill -9 at
+// any moment, an output folder that cannot be written or vanishes, a full disk. Each ends in a
+// clear exit 3 (or death) and leaves either nothing or a state that --resume completes into
+// exactly the dataset an uninterrupted run writes.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/mount.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "tests/test_paths.h"
+#include "tests/tools/cli.h"
+
+namespace berrysynth::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr const char* kSpec = "scenes/demo.yaml";
+
+std::string Slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::string Quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// Every regular file under `dir` by its relative path, with its bytes.
+std::map<std::string, std::string> Tree(const fs::path& dir) {
+    std::map<std::string, std::string> files;
+    for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+        if (entry.is_regular_file())
+            files[fs::relative(entry.path(), dir).string()] = Slurp(entry.path());
+    }
+    return files;
+}
+
+// "" when both trees hold the same files with the same bytes, else the first differences.
+std::string TreeDifference(const fs::path& expected_dir, const fs::path& actual_dir) {
+    const auto expected = Tree(expected_dir), actual = Tree(actual_dir);
+    std::string out;
+    int shown = 0;
+    for (const auto& [name, bytes] : expected) {
+        const auto it = actual.find(name);
+        if (it == actual.end()) {
+            out += "  missing " + name + "\n";
+        } else if (it->second != bytes) {
+            out += "  differs " + name + "\n";
+        } else {
+            continue;
+        }
+        if (++shown == 10) return out + "  ...\n";
+    }
+    for (const auto& [name, bytes] : actual) {
+        if (expected.count(name) == 0) out += "  extra " + name + "\n";
+        if (expected.count(name) == 0 && ++shown == 10) return out + "  ...\n";
+    }
+    return out;
+}
+
+size_t CountRecords(const fs::path& out) {
+    std::error_code ec;
+    size_t n = 0;
+    for (fs::directory_iterator it(out / ".berrysynth" / "frames", ec), end; !ec && it != end;
+         it.increment(ec)) {
+        if (it->path().extension() == ".json") ++n;
+    }
+    return n;
+}
+
+std::vector<std::string> RecordStems(const fs::path& out) {
+    std::vector<std::string> stems;
+    for (const auto& entry : fs::directory_iterator(out / ".berrysynth" / "frames")) {
+        if (entry.path().extension() == ".json") stems.push_back(entry.path().stem().string());
+    }
+    return stems;
+}
+
+std::vector<std::string> TmpFiles(const fs::path& dir) {
+    std::vector<std::string> found;
+    for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+        if (entry.path().extension() == ".tmp") found.push_back(entry.path().string());
+    }
+    return found;
+}
+
+uint32_t Crc32(const unsigned char* data, size_t size) {
+    static const std::array<uint32_t, 256> table = [] {
+        std::array<uint32_t, 256> t{};
+        for (uint32_t i = 0; i < 256; ++i) {
+            uint32_t c = i;
+            for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+            t[i] = c;
+        }
+        return t;
+    }();
+    uint32_t c = 0xFFFFFFFFu;
+    for (size_t i = 0; i < size; ++i) c = table[(c ^ data[i]) & 0xFF] ^ (c >> 8);
+    return c ^ 0xFFFFFFFFu;
+}
+
+// "" when `path` is a whole PNG: signature, IHDR first, every chunk's CRC right, IDAT present,
+// IEND last with nothing after it. A torn or truncated write fails one of these.
+std::string PngProblem(const fs::path& path) {
+    const std::string bytes = Slurp(path);
+    const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
+    if (bytes.size() < 8 || bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0)
+        return "no PNG signature";
+    auto be32 = [&](size_t at) {
+        return (uint32_t{p[at]} << 24) | (uint32_t{p[at + 1]} << 16) | (uint32_t{p[at + 2]} << 8) |
+               p[at + 3];
+    };
+    bool idat = false;
+    for (size_t at = 8, chunk = 0;; ++chunk) {
+        if (at + 12 > bytes.size()) return "truncated before IEND";
+        const uint32_t length = be32(at);
+        if (length > bytes.size() - at - 12) return "truncated chunk";
+        const std::string type = bytes.substr(at + 4, 4);
+        if (chunk == 0 && type != "IHDR") return "IHDR is not first";
+        if (Crc32(p + at + 4, length + 4) != be32(at + 8 + length)) return "bad CRC in " + type;
+        idat = idat || type == "IDAT";
+        at += 12 + length;
+        if (type == "IEND") return !idat ? "no IDAT" : at != bytes.size() ? "bytes after IEND" : "";
+    }
+}
+
+// A berrysynth process of our own, so that it can be killed at a chosen moment.
+class Child {
+  public:
+    Child(const std::vector<std::string>& args, const fs::path& log) {
+        std::vector<std::string> all = {BerrysynthBinary().string()};
+        all.insert(all.end(), args.begin(), args.end());
+        std::vector<char*> argv;
+        for (std::string& a : all) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        const std::string dir = SourceDir().string(), log_path = log.string();
+        pid_ = fork();
+        if (pid_ == 0) {
+            const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+            if (fd < 0 || ::chdir(dir.c_str()) != 0) _exit(126);
+            ::dup2(fd, 1);
+            ::dup2(fd, 2);
+            ::execv(argv[0], argv.data());
+            _exit(127);
+        }
+    }
+    ~Child() {
+        if (!status_) Kill();
+    }
+
+    bool Running() {
+        if (status_) return false;
+        int s;
+        if (::waitpid(pid_, &s, WNOHANG) == pid_) status_ = s;
+        return !status_;
+    }
+    // Returns the wait status.
+    int Kill() {
+        if (!status_) {
+            ::kill(pid_, SIGKILL);
+            int s;
+            ::waitpid(pid_, &s, 0);
+            status_ = s;
+        }
+        return *status_;
+    }
+
+  private:
+    pid_t pid_ = -1;
+    std::optional<int> status_;
+};
+
+class FaultTest : public ::testing::Test {
+  protected:
+    // The renderer takes the dataset's date from SOURCE_DATE_EPOCH, so that runs compare byte
+    // for byte; popen and fork pass the environment on.
+    void SetUp() override {
+        if (const char* old = std::getenv("SOURCE_DATE_EPOCH")) old_epoch_ = old;
+        ::setenv("SOURCE_DATE_EPOCH", "0", 1);
+    }
+    void TearDown() override {
+        for (const fs::path& m : mounts_) ::umount2(m.c_str(), MNT_DETACH);
+        if (old_epoch_) {
+            ::setenv("SOURCE_DATE_EPOCH", old_epoch_->c_str(), 1);
+        } else {
+            ::unsetenv("SOURCE_DATE_EPOCH");
+        }
+    }
+
+    // Mounts a tmpfs of `size` (e.g. "2m") at `dir`; the error text when that is not allowed.
+    std::optional<std::string> MountTmpfs(const fs::path& dir, const std::string& size,
+                                          unsigned long flags = 0) {
+        fs::create_directories(dir);
+        const std::string options = "size=" + size;
+        if (::mount("tmpfs", dir.c_str(), "tmpfs", flags, options.c_str()) != 0) {
+            return "mount -t tmpfs -o " + options + " " + dir.string() + ": " +
+                   std::strerror(errno);
+        }
+        mounts_.push_back(dir);
+        return std::nullopt;
+    }
+
+    std::vector<fs::path> mounts_;
+    std::optional<std::string> old_epoch_;
+};
+
+std::string RenderArgs(const fs::path& out, int frames) {
+    return std::string("render ") + kSpec + " -o " + Quoted(out) + " -n " + std::to_string(frames) +
+           " --threads 2 -q";
+}
+
+// Kill when `records` frames are committed (0: as soon as the run is recorded in
+// .berrysynth/run.json; -1: at once), then `after_s` later: start-up, the first frame and the
+// final annotations.json are the moments most likely to be got wrong.
+struct KillPoint {
+    const char* name;
+    int records;
+    double after_s;
+};
+
+TEST_F(FaultTest, KillNineAtAnyMomentThenResumeEqualsAnUninterruptedRun) {
+    constexpr int kFrames = 40;
+    const fs::path scratch = ScratchDir();
+    const fs::path reference = scratch / "reference";
+    const CommandResult whole = RunBerrysynth(RenderArgs(reference, kFrames));
+    ASSERT_EQ(whole.exit_code, 0) << whole.output;
+
+    const KillPoint points[] = {{"start+0.3s", -1, 0.3},   {"recorded", 0, 0},
+                                {"recorded+0.3s", 0, 0.3}, {"recorded+1.5s", 0, 1.5},
+                                {"first_record", 1, 0},    {"all_records", kFrames, 0}};
+    for (const KillPoint& point : points) {
+        SCOPED_TRACE(point.name);
+        const fs::path out = scratch / (std::string("killed_") + point.name);
+        {
+            Child child({"render", kSpec, "-o", out.string(), "-n", std::to_string(kFrames),
+                         "--threads", "2", "-q"},
+                        scratch / (std::string(point.name) + ".log"));
+            auto reached = [&] {
+                if (point.records < 0) return true;
+                if (point.records == 0) return fs::exists(out / ".berrysynth" / "run.json");
+                return CountRecords(out) >= static_cast<size_t>(point.records);
+            };
+            while (child.Running() && !reached()) {
+                std::this_thread::sleep_for(std::chrono::microseconds(200));
+            }
+            const auto at = Clock::now();
+            while (child.Running() &&
+                   std::chrono::duration<double>(Clock::now() - at).count() < point.after_s) {
+                std::this_thread::sleep_for(std::chrono::microseconds(200));
+            }
+            child.Kill();
+        }
+        const bool started = fs::exists(out / ".berrysynth" / "run.json");
+        std::printf("[ killed   ] at %s: %s, %zu of %d frames committed\n", point.name,
+                    started ? "run recorded" : "before the run was recorded", CountRecords(out),
+                    kFrames);
+        CommandResult again;
+        if (started) {
+            again = RunBerrysynth(RenderArgs(out, kFrames) + " --resume");
+        } else {
+            // Killed before the run was recorded: nothing may be left, so a plain rerun works.
+            ASSERT_FALSE(fs::exists(out))
+                << "killed before .berrysynth/run.json, yet " << out << " exists";
+            again = RunBerrysynth(RenderArgs(out, kFrames));
+        }
+        ASSERT_EQ(again.exit_code, 0) << again.output;
+        EXPECT_EQ(TreeDifference(reference, out), "")
+            << "the resumed dataset differs from an uninterrupted run";
+    }
+}
+
+TEST_F(FaultTest, VanishedOutputParentExitsThree) {
+    const CommandResult r = RunBerrysynth(RenderArgs("/proc/berrysynth/x", 1));
+    EXPECT_EQ(r.exit_code, 3) << r.output;
+    EXPECT_NE(r.output.find("/proc/berrysynth/x"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("No such file or directory"), std::string::npos) << r.output;
+}
+
+TEST_F(FaultTest, OutputUnderARegularFileExitsThree) {
+    const fs::path file = ScratchDir() / "plain_file";
+    std::ofstream(file) << "not a folder";
+    const CommandResult r = RunBerrysynth(RenderArgs(file / "out", 1));
+    EXPECT_EQ(r.exit_code, 3) << r.output;
+    EXPECT_NE(r.output.find((file / "out").string()), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("Not a directory"), std::string::npos) << r.output;
+    EXPECT_EQ(Slurp(file), "not a folder");
+}
+
+TEST_F(FaultTest, OutputFolderVanishingMidRunExitsThree) {
+    const fs::path scratch = ScratchDir();
+    const fs::path out = scratch / "out";
+    Child child({"render", kSpec, "-o", out.string(), "-n", "40", "--threads", "2", "-q"},
+                scratch / "render.log");
+    while (child.Running() && CountRecords(out) < 2) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    ASSERT_TRUE(child.Running()) << "the render ended before its folder could be removed: "
+                                 << Slurp(scratch / "render.log");
+    std::error_code ec;
+    for (int i = 0; i < 100 && fs::exists(out); ++i) fs::remove_all(out, ec);  // races the writer
+    const auto start = Clock::now();
+    while (child.Running() && Clock::now() - start < std::chrono::seconds(120)) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    const int status = child.Kill();
+    const std::string log = Slurp(scratch / "render.log");
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status) << ": " << log;
+    EXPECT_EQ(WEXITSTATUS(status), 3) << log;
+    EXPECT_NE(log.find("No such file or directory"), std::string::npos) << log;
+}
+
+TEST_F(FaultTest, ReadOnlyOutputExitsThree) {
+    const fs::path ro = ScratchDir() / "ro";
+    if (const auto problem = MountTmpfs(ro, "1m", MS_RDONLY))
+        GTEST_SKIP() << "cannot mount a tmpfs: " << *problem;
+    const CommandResult r = RunBerrysynth(RenderArgs(ro / "out", 1));
+    EXPECT_EQ(r.exit_code, 3) << r.output;
+    EXPECT_NE(r.output.find("Read-only file system"), std::string::npos) << r.output;
+}
+
+TEST_F(FaultTest, DiskFullStopsCleanlyAndResumeWithSpaceCompletes) {
+    constexpr int kFrames = 60;  // far more than 2 MiB holds
+    const fs::path disk = ScratchDir() / "disk";
+    if (const auto problem = MountTmpfs(disk, "2m"))
+        GTEST_SKIP() << "cannot mount a tmpfs: " << *problem;
+    const fs::path out = disk / "out";
+
+    const CommandResult full = RunBerrysynth(RenderArgs(out, kFrames));
+    EXPECT_EQ(full.exit_code, 3) << full.output;
+    EXPECT_NE(full.output.find("No space left on device"), std::string::npos) << full.output;
+    EXPECT_NE(full.output.find("--resume"), std::string::npos) << full.output;
+    ASSERT_TRUE(fs::is_regular_file(out / ".berrysynth" / "run.json"));
+    EXPECT_FALSE(fs::exists(out / "annotations.json")) << "a stopped run must not look complete";
+    EXPECT_EQ(TmpFiles(out), std::vector<std::string>{});
+
+    // Every committed frame is whole; annotations.json only appears at the end of a run.
+    const std::vector<std::string> committed = RecordStems(out);
+    std::printf("[ disk full] after %zu of %d frames\n", committed.size(), kFrames);
+    EXPECT_GE(committed.size(), 1u) << "no frame fitted: the check below checked nothing";
+    EXPECT_LT(committed.size(), static_cast<size_t>(kFrames));
+    for (const std::string& stem : committed) {
+        for (const char* folder : {"rgb", "depth", "instances"}) {
+            const fs::path png = out / folder / (stem + ".png");
+            ASSERT_TRUE(fs::is_regular_file(png)) << png;
+            EXPECT_EQ(PngProblem(png), "") << png;
+        }
+    }
+
+    ASSERT_EQ(::mount("tmpfs", disk.c_str(), "tmpfs", MS_REMOUNT, "size=256m"), 0)
+        << std::strerror(errno);
+    const CommandResult resumed = RunBerrysynth(RenderArgs(out, kFrames) + " --resume");
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+    const CommandResult validate = RunBerrysynth("validate " + Quoted(out));
+    EXPECT_EQ(validate.exit_code, 0) << validate.output;
+    EXPECT_NE(validate.output.find(std::to_string(kFrames) + " images"), std::string::npos)
+        << validate.output;
+    EXPECT_NE(validate.output.find(" 0 problems"), std::string::npos) << validate.output;
+}
+
+}  // namespace
+}  // namespace berrysynth::testing
