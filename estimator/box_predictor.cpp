@@ -31,7 +31,8 @@ std::vector<Detection> ReadDetectionsJson(const std::filesystem::path& path) {
     const json* list = &root;
     if (root.is_object()) {
         if (!root.contains("annotations")) {
-            ThrowBadInput(path.string() + ": expected a list of detections or a COCO object with \"annotations\"");
+            ThrowBadInput(path.string() +
+                          ": expected a list of detections or a COCO object with \"annotations\"");
         }
         list = &root["annotations"];
     }
@@ -40,7 +41,8 @@ std::vector<Detection> ReadDetectionsJson(const std::filesystem::path& path) {
     for (size_t i = 0; i < list->size(); ++i) {
         const json& d = (*list)[i];
         const std::string where = path.string() + ": detection " + std::to_string(i) + ": ";
-        if (!d.is_object() || !d.contains("bbox") || !d["bbox"].is_array() || d["bbox"].size() != 4) {
+        if (!d.is_object() || !d.contains("bbox") || !d["bbox"].is_array() ||
+            d["bbox"].size() != 4) {
             ThrowBadInput(where + "needs \"bbox\": [x, y, w, h]");
         }
         Detection det;
@@ -48,12 +50,15 @@ std::vector<Detection> ReadDetectionsJson(const std::filesystem::path& path) {
             if (!d["bbox"][k].is_number()) ThrowBadInput(where + "bbox values must be numbers");
             det.bbox[k] = d["bbox"][k].get<double>();
         }
-        if (!(det.bbox[2] > 0 && det.bbox[3] > 0) || !std::isfinite(det.bbox[0]) || !std::isfinite(det.bbox[1])) {
+        if (!(det.bbox[2] > 0 && det.bbox[3] > 0) || !std::isfinite(det.bbox[0]) ||
+            !std::isfinite(det.bbox[1])) {
             ThrowBadInput(where + "bbox width and height must be positive");
         }
         if (d.contains("id") && d["id"].is_number_integer()) det.id = d["id"].get<int64_t>();
-        if (d.contains("image_id") && d["image_id"].is_number_integer()) det.image_id = d["image_id"].get<int64_t>();
-        if (d.contains("category_id") && d["category_id"].is_number_integer()) det.category_id = d["category_id"].get<int>();
+        if (d.contains("image_id") && d["image_id"].is_number_integer())
+            det.image_id = d["image_id"].get<int64_t>();
+        if (d.contains("category_id") && d["category_id"].is_number_integer())
+            det.category_id = d["category_id"].get<int>();
         if (d.contains("score") && d["score"].is_number()) det.score = d["score"].get<double>();
         out.push_back(det);
     }
@@ -72,12 +77,14 @@ std::vector<BoxPrediction> PredictBoxes(const OrientationModel& model, const cv:
     std::vector<BoxPrediction> out;
     for (size_t i = 0; i < detections.size(); ++i) {
         const Detection& d = detections[i];
-        if (d.bbox[0] + d.bbox[2] < 0 || d.bbox[1] + d.bbox[3] < 0 || d.bbox[0] >= bgr8.cols || d.bbox[1] >= bgr8.rows) {
+        if (d.bbox[0] + d.bbox[2] < 0 || d.bbox[1] + d.bbox[3] < 0 || d.bbox[0] >= bgr8.cols ||
+            d.bbox[1] >= bgr8.rows) {
             ThrowBadInput("detection " + std::to_string(i) + ": its box lies outside the " +
                           std::to_string(bgr8.cols) + "x" + std::to_string(bgr8.rows) + " image");
         }
         const CropWindow window = SquareCropWindow(d.bbox, config.crop.margin);
-        const std::array<int, 4> box = {static_cast<int>(std::lround(d.bbox[0])), static_cast<int>(std::lround(d.bbox[1])),
+        const std::array<int, 4> box = {static_cast<int>(std::lround(d.bbox[0])),
+                                        static_cast<int>(std::lround(d.bbox[1])),
                                         std::max(1, static_cast<int>(std::lround(d.bbox[2]))),
                                         std::max(1, static_cast<int>(std::lround(d.bbox[3])))};
         BoxPrediction p;
@@ -85,7 +92,8 @@ std::vector<BoxPrediction> PredictBoxes(const OrientationModel& model, const cv:
         std::optional<double> reference;
         if (rgbd) reference = MedianReferenceDepthM(depth_m, nullptr, 0, box);
         p.depth_reference = reference.has_value();
-        CropToChw(MakeCrop(bgr8, depth_m, reference, window, config), set.pixels.data() + i * set.FloatsPerSample());
+        CropToChw(MakeCrop(bgr8, depth_m, reference, window, config),
+                  set.pixels.data() + i * set.FloatsPerSample());
         Sample s;
         if (config.ray_frame) s.ray_from_camera = RayFromCamera(camera, window.Centre());
         set.samples.push_back(s);

@@ -35,9 +35,10 @@ Eigen::Vector2d CropWindow::CropToSource(const Eigen::Vector2d& ij, int input_si
 }
 
 CropWindow SquareCropWindow(const std::array<int, 4>& bbox, double margin) {
-    return SquareCropWindow(std::array<double, 4>{static_cast<double>(bbox[0]), static_cast<double>(bbox[1]),
-                                                  static_cast<double>(bbox[2]), static_cast<double>(bbox[3])},
-                            margin);
+    return SquareCropWindow(
+        std::array<double, 4>{static_cast<double>(bbox[0]), static_cast<double>(bbox[1]),
+                              static_cast<double>(bbox[2]), static_cast<double>(bbox[3])},
+        margin);
 }
 
 CropWindow SquareCropWindow(const std::array<double, 4>& bbox, double margin) {
@@ -102,8 +103,10 @@ cv::Mat MakeCrop(const cv::Mat& bgr8, const cv::Mat& depth_m, std::optional<doub
     // The warp reads only this part of the image: the window plus two pixels for interpolation.
     const int x0 = std::max(0, static_cast<int>(std::floor(window.left_u - 2)));
     const int y0 = std::max(0, static_cast<int>(std::floor(window.top_v - 2)));
-    const int x1 = std::min(bgr8.cols, static_cast<int>(std::ceil(window.left_u + window.side_px + 2)));
-    const int y1 = std::min(bgr8.rows, static_cast<int>(std::ceil(window.top_v + window.side_px + 2)));
+    const int x1 =
+        std::min(bgr8.cols, static_cast<int>(std::ceil(window.left_u + window.side_px + 2)));
+    const int y1 =
+        std::min(bgr8.rows, static_cast<int>(std::ceil(window.top_v + window.side_px + 2)));
     if (x1 > x0 && y1 > y0) {
         const cv::Rect roi(x0, y0, x1 - x0, y1 - y0);
         // Output pixel (j, i) reads source (step * j + offset_u, step * i + offset_v) of the roi.
@@ -124,17 +127,33 @@ cv::Mat MakeCrop(const cv::Mat& bgr8, const cv::Mat& depth_m, std::optional<doub
             for (int v = 0; v < roi.height; ++v) {
                 const float* in = depth_m.ptr<float>(y0 + v) + x0;
                 float* out = d.ptr<float>(v);
-                for (int u = 0; u < roi.width; ++u) out[u] = NormaliseDepth(in[u], reference_m, config.crop);
+                for (int u = 0; u < roi.width; ++u)
+                    out[u] = NormaliseDepth(in[u], reference_m, config.crop);
             }
             // Nearest: interpolating would blend holes (0) into valid depth.
             cv::warpAffine(d, depth_channel, dst_to_src, cv::Size(n, n),
-                           cv::INTER_NEAREST | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, cv::Scalar());
+                           cv::INTER_NEAREST | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT,
+                           cv::Scalar());
         }
     }
     if (rgbd) channels.push_back(depth_channel);
     cv::Mat crop;
     cv::merge(channels, crop);
     return crop;
+}
+
+cv::Mat MakeMaskCrop(const cv::Mat& instances, int instance_id, const CropWindow& window,
+                     int input_size_px) {
+    BERRYSYNTH_CHECK(instances.type() == CV_16UC1 && input_size_px >= 1);
+    cv::Mat mask;
+    cv::compare(instances, cv::Scalar(instance_id), mask, cv::CMP_EQ);  // 255 where equal
+    const double step = window.side_px / input_size_px;
+    const cv::Matx23d dst_to_src(step, 0, window.left_u + 0.5 * step, 0, step,
+                                 window.top_v + 0.5 * step);
+    cv::Mat out;
+    cv::warpAffine(mask, out, dst_to_src, cv::Size(input_size_px, input_size_px),
+                   cv::INTER_NEAREST | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, cv::Scalar());
+    return out / 255;
 }
 
 cv::Mat CropToBgr8(const cv::Mat& crop) {

@@ -56,6 +56,11 @@ float NormaliseDepth(float depth_m, std::optional<double> reference_m, const Cro
 cv::Mat MakeCrop(const cv::Mat& bgr8, const cv::Mat& depth_m, std::optional<double> reference_m,
                  const CropWindow& window, const ModelConfig& config);
 
+// The fruit's own pixels (instances == instance_id) in the crop, CV_8UC1 0 or 1, nearest sampling:
+// what augmentation may not repaint.
+cv::Mat MakeMaskCrop(const cv::Mat& instances, int instance_id, const CropWindow& window,
+                     int input_size_px);
+
 // Inverse of MakeCrop's colour normalisation, for figures: CV_8UC3 BGR of the crop's colour.
 cv::Mat CropToBgr8(const cv::Mat& crop);
 

@@ -50,7 +50,9 @@ SpeedReport MeasureSpeed(const OrientationModel& model, const SampleSet& set, in
     for (size_t i = 0; i < 10; ++i) model.PredictNetworkFrame(set.Pixels(i % singles), 1, 1);
     std::vector<double> ms;
     const Clock::time_point budget = Clock::now();
-    for (size_t k = 0; k < 300 && (k < 30 || std::chrono::duration<double>(Clock::now() - budget).count() < 3); ++k) {
+    for (size_t k = 0;
+         k < 300 && (k < 30 || std::chrono::duration<double>(Clock::now() - budget).count() < 3);
+         ++k) {
         const Clock::time_point t = Clock::now();
         model.PredictNetworkFrame(set.Pixels(k % singles), 1, 1);
         ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
@@ -136,13 +138,17 @@ void WriteEvaluation(const fs::path& dir, const OrientationModel& model, const S
     WriteText(dir / "metrics.json", metrics.dump(2) + "\n");
 
     const std::string name = ModalityName(info.config.modality);
+    fs::path dataset_name = dataset_dir.lexically_normal();
+    if (dataset_name.filename().empty()) dataset_name = dataset_name.parent_path();
     WritePng((dir / "error_histogram.png").string(),
-             ErrorHistogram(evaluation.errors_deg, "angular error, " + name + ", " + dataset_dir.filename().string()));
+             ErrorHistogram(evaluation.errors_deg,
+                            "angular error, " + name + ", " + dataset_name.filename().string()));
     WritePng((dir / "error_map.png").string(),
              ErrorMap(set.samples, evaluation.errors_deg, info.coverage,
                       "test error over the training coverage (" + name + ")"));
     if (!set.samples.empty()) {
-        WritePng((dir / "best_worst.png").string(), BestWorstSheet(set, evaluation.predicted, evaluation.errors_deg, 8));
+        WritePng((dir / "best_worst.png").string(),
+                 BestWorstSheet(set, evaluation.predicted, evaluation.errors_deg, 8));
     }
 }
 

@@ -14,7 +14,8 @@ namespace berrysynth::estimator {
 
 struct SpeedReport {
     // Network time for one crop already in memory (tensor in, unit vector out): the median over
-    // repeated single-crop calls, with one torch thread (fastest at batch 1, reference/estimator.md).
+    // repeated single-crop calls, with one torch thread (fastest at batch 1,
+    // reference/estimator.md).
     double ms_per_sample_batch1 = 0;
     int threads_batch1 = 1;
     double samples_per_s_batch64 = 0;  // with threads_batch64 torch threads

@@ -7,6 +7,7 @@
 
 #include "estimator/model_config.h"
 #include "estimator/orientation_model.h"
+#include "estimator/trainer.h"
 
 namespace berrysynth::estimator {
 
@@ -15,7 +16,7 @@ namespace berrysynth::estimator {
 // convolution, then FC(hidden) - ReLU - FC(hidden) - ReLU - FC(3), hidden = round(width * 4096).
 // forward() returns the raw 3-vector; the orientation is its normalisation.
 class OrientationNetImpl : public torch::nn::Module {
-public:
+  public:
     explicit OrientationNetImpl(const ModelConfig& config);
     torch::Tensor forward(torch::Tensor x);
 
@@ -25,7 +26,7 @@ public:
     torch::nn::Sequential& features() { return features_; }
     torch::nn::Sequential& classifier() { return classifier_; }
 
-private:
+  private:
     torch::nn::Sequential features_{nullptr};
     torch::nn::Sequential classifier_{nullptr};
 };
@@ -41,6 +42,11 @@ torch::Tensor OrientationLoss(const torch::Tensor& raw, const torch::Tensor& tar
 
 // raw [N, 3] to unit vectors; a zero vector (never seen in practice) becomes +z.
 torch::Tensor NormaliseOrientation(const torch::Tensor& raw);
+
+// Training crops [N, C, S, S] augmented as Augmentation says (trainer.h), drawing from torch's
+// global generator. `mask`: [N, 1, S, S] float, 1 on the fruit, or an undefined tensor.
+torch::Tensor AugmentBatch(const torch::Tensor& x, const torch::Tensor& mask,
+                           const Augmentation& a);
 
 struct OrientationModel::Impl {
     explicit Impl(const ModelConfig& config) : net(config) {}

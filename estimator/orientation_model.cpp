@@ -21,9 +21,14 @@ constexpr const char* kMetadataKey = "berrysynth_estimator_json";
 constexpr int kModelFormatVersion = 1;
 
 json CameraToJson(const scene::CameraIntrinsics& k) {
-    return {{"name", k.name},   {"width", k.width}, {"height", k.height},
-            {"fx", k.fx},       {"fy", k.fy},       {"cx", k.cx},
-            {"cy", k.cy},       {"distortion_model", scene::DistortionModelName(k.distortion)},
+    return {{"name", k.name},
+            {"width", k.width},
+            {"height", k.height},
+            {"fx", k.fx},
+            {"fy", k.fy},
+            {"cx", k.cx},
+            {"cy", k.cy},
+            {"distortion_model", scene::DistortionModelName(k.distortion)},
             {"distortion_coeffs", k.coeffs}};
 }
 
@@ -58,9 +63,10 @@ json InfoToJson(const ModelInfo& info) {
         {"ray_frame", c.ray_frame},
         {"min_visib_fract", info.filter.min_visib_fract},
         {"min_area_px", info.filter.min_area_px},
-        {"coverage", {{"azimuth_bins", Coverage::kAzimuthBins},
-                      {"elevation_bins", Coverage::kElevationBins},
-                      {"counts", info.coverage.counts}}},
+        {"coverage",
+         {{"azimuth_bins", Coverage::kAzimuthBins},
+          {"elevation_bins", Coverage::kElevationBins},
+          {"counts", info.coverage.counts}}},
         {"camera", CameraToJson(info.camera)},
         {"dataset", info.dataset},
         {"seed", info.seed},
@@ -77,7 +83,8 @@ json InfoToJson(const ModelInfo& info) {
 ModelInfo InfoFromJson(const json& j) {
     if (j.at("format_version").get<int>() != kModelFormatVersion) {
         throw std::runtime_error("model format_version " + j.at("format_version").dump() +
-                                 " (this berrysynth reads " + std::to_string(kModelFormatVersion) + ")");
+                                 " (this berrysynth reads " + std::to_string(kModelFormatVersion) +
+                                 ")");
     }
     ModelInfo info;
     ModelConfig& c = info.config;
@@ -160,7 +167,9 @@ OrientationNetImpl::OrientationNetImpl(const ModelConfig& config) {
     register_module("classifier", classifier_);
 }
 
-torch::Tensor OrientationNetImpl::forward(torch::Tensor x) { return classifier_->forward(features_->forward(x)); }
+torch::Tensor OrientationNetImpl::forward(torch::Tensor x) {
+    return classifier_->forward(features_->forward(x));
+}
 
 nn::Sequential OrientationNetImpl::FusedFeatures() const {
     torch::NoGradGuard no_grad;
@@ -178,11 +187,13 @@ nn::Sequential OrientationNetImpl::FusedFeatures() const {
                                  .padding(o.padding())
                                  .bias(true));
             torch::Tensor weight = conv->weight.detach().clone();
-            torch::Tensor bias = conv->bias.defined() ? conv->bias.detach().clone()
-                                                      : torch::zeros({weight.size(0)});
-            const auto* bn = i + 1 < children.size() ? children[i + 1]->as<nn::BatchNorm2dImpl>() : nullptr;
+            torch::Tensor bias =
+                conv->bias.defined() ? conv->bias.detach().clone() : torch::zeros({weight.size(0)});
+            const auto* bn =
+                i + 1 < children.size() ? children[i + 1]->as<nn::BatchNorm2dImpl>() : nullptr;
             if (bn != nullptr) {
-                const torch::Tensor scale = bn->weight / torch::sqrt(bn->running_var + bn->options.eps());
+                const torch::Tensor scale =
+                    bn->weight / torch::sqrt(bn->running_var + bn->options.eps());
                 weight = weight * scale.view({-1, 1, 1, 1});
                 bias = (bias - bn->running_mean) * scale + bn->bias;
             }
@@ -209,7 +220,8 @@ torch::Tensor OrientationLoss(const torch::Tensor& raw, const torch::Tensor& tar
 torch::Tensor OrientationModel::Impl::Infer(const torch::Tensor& x) {
     if (!fused_features) {
         fused_features = net->FusedFeatures();
-        fused_classifier = nn::Sequential(std::dynamic_pointer_cast<nn::SequentialImpl>(net->classifier()->clone()));
+        fused_classifier = nn::Sequential(
+            std::dynamic_pointer_cast<nn::SequentialImpl>(net->classifier()->clone()));
         fused_classifier->eval();
     }
     return NormaliseOrientation(fused_classifier->forward(fused_features->forward(x)));
@@ -288,16 +300,20 @@ std::vector<Eigen::Vector3d> OrientationModel::PredictNetworkFrame(const float* 
                                                  {count, c, s, s}, torch::kFloat32);
         const torch::Tensor p = impl_->Infer(x).to(torch::kFloat64).contiguous();
         const double* d = p.data_ptr<double>();
-        for (int64_t i = 0; i < count; ++i) out[start + i] = Eigen::Vector3d(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
+        for (int64_t i = 0; i < count; ++i)
+            out[start + i] = Eigen::Vector3d(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
     }
     return out;
 }
 
-std::vector<Eigen::Vector3d> OrientationModel::Predict(const SampleSet& set, size_t batch_size) const {
+std::vector<Eigen::Vector3d> OrientationModel::Predict(const SampleSet& set,
+                                                       size_t batch_size) const {
     BERRYSYNTH_CHECK(set.config.modality == config().modality &&
                      set.config.crop.input_size_px == config().crop.input_size_px);
-    std::vector<Eigen::Vector3d> out = PredictNetworkFrame(set.pixels.data(), set.samples.size(), batch_size);
-    for (size_t i = 0; i < out.size(); ++i) out[i] = (set.samples[i].ray_from_camera.transpose() * out[i]).normalized();
+    std::vector<Eigen::Vector3d> out =
+        PredictNetworkFrame(set.pixels.data(), set.samples.size(), batch_size);
+    for (size_t i = 0; i < out.size(); ++i)
+        out[i] = (set.samples[i].ray_from_camera.transpose() * out[i]).normalized();
     return out;
 }
 

@@ -32,9 +32,9 @@ struct Coverage {
 struct ModelInfo {
     ModelConfig config;
     SampleFilter filter;
-    Coverage coverage;              // of the training split
+    Coverage coverage;               // of the training split
     scene::CameraIntrinsics camera;  // of the training set: predict's default intrinsics
-    std::string dataset;            // the training dataset's path as given
+    std::string dataset;             // the training dataset's path as given
     uint64_t seed = 0;
     int64_t train_samples = 0, val_samples = 0;
     int epochs_run = 0, best_epoch = 0;
@@ -43,7 +43,7 @@ struct ModelInfo {
 };
 
 class OrientationModel {
-public:
+  public:
     // Fresh weights from torch::manual_seed(seed): the same seed gives the same network.
     OrientationModel(const ModelConfig& config, uint64_t seed);
     OrientationModel(OrientationModel&&) noexcept;
@@ -70,7 +70,7 @@ public:
     struct Impl;
     Impl& impl() const { return *impl_; }
 
-private:
+  private:
     explicit OrientationModel(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;
     ModelInfo info_;

@@ -20,7 +20,8 @@ cv::Mat ReadImage(const fs::path& path, int flags, int expected_type) {
     cv::Mat image = cv::imread(path.string(), flags);
     if (image.empty()) ThrowIo(path.string() + ": cannot read the image (missing or corrupt)");
     if (image.type() != expected_type) {
-        ThrowBadInput(path.string() + ": unexpected pixel format (DATASET.md: rgb 8-bit 3 channels, "
+        ThrowBadInput(path.string() +
+                      ": unexpected pixel format (DATASET.md: rgb 8-bit 3 channels, "
                       "depth and instances 16-bit 1 channel)");
     }
     return image;
@@ -29,6 +30,7 @@ cv::Mat ReadImage(const fs::path& path, int flags, int expected_type) {
 struct FrameSamples {
     std::vector<Sample> samples;
     std::vector<float> pixels;
+    std::vector<uint8_t> masks;
 };
 
 FrameSamples LoadFrame(const fs::path& dir, const exporters::FrameRecord& frame,
@@ -38,18 +40,24 @@ FrameSamples LoadFrame(const fs::path& dir, const exporters::FrameRecord& frame,
     if (fruit.empty()) return out;
     const bool rgbd = config.modality == Modality::kRgbd;
     const cv::Mat bgr = ReadImage(dir / frame.image.file_name, cv::IMREAD_COLOR, CV_8UC3);
-    cv::Mat depth_m, instances;
+    cv::Mat depth_m;
+    const cv::Mat instances =
+        ReadImage(dir / frame.image.instances_file_name, cv::IMREAD_UNCHANGED, CV_16UC1);
     if (rgbd) {
-        depth_m = DepthToMetres(ReadImage(dir / frame.image.depth_file_name, cv::IMREAD_UNCHANGED, CV_16UC1),
-                                frame.image.depth_unit_m);
-        instances = ReadImage(dir / frame.image.instances_file_name, cv::IMREAD_UNCHANGED, CV_16UC1);
-        if (depth_m.size() != bgr.size() || instances.size() != bgr.size()) {
-            ThrowBadInput((dir / frame.image.file_name).string() + ": rgb, depth and instances differ in size");
-        }
+        depth_m = DepthToMetres(
+            ReadImage(dir / frame.image.depth_file_name, cv::IMREAD_UNCHANGED, CV_16UC1),
+            frame.image.depth_unit_m);
+    }
+    if (instances.size() != bgr.size() || (rgbd && depth_m.size() != bgr.size())) {
+        ThrowBadInput((dir / frame.image.file_name).string() +
+                      ": rgb, depth and instances differ in size");
     }
     const size_t floats = static_cast<size_t>(ChannelCount(config.modality)) *
                           config.crop.input_size_px * config.crop.input_size_px;
+    const size_t mask_bytes =
+        static_cast<size_t>(config.crop.input_size_px) * config.crop.input_size_px;
     out.pixels.resize(fruit.size() * floats);
+    out.masks.resize(fruit.size() * mask_bytes);
     for (size_t k = 0; k < fruit.size(); ++k) {
         const exporters::AnnotationRecord& a = *fruit[k];
         Sample s;
@@ -58,15 +66,22 @@ FrameSamples LoadFrame(const fs::path& dir, const exporters::FrameRecord& frame,
         s.frame_index = frame.image.frame_index;
         s.bbox = a.bbox;
         s.stem_to_tip = Eigen::Vector3d(a.fruit->stem_to_tip[0], a.fruit->stem_to_tip[1],
-                                        a.fruit->stem_to_tip[2]).normalized();
+                                        a.fruit->stem_to_tip[2])
+                            .normalized();
         s.azimuth_deg = AzimuthDeg(s.stem_to_tip);
         s.elevation_deg = ElevationDeg(s.stem_to_tip);
         s.visib_fract = a.visib_fract;
         const CropWindow window = SquareCropWindow(a.bbox, config.crop.margin);
-        if (config.ray_frame) s.ray_from_camera = RayFromCamera(frame.image.camera, window.Centre());
+        if (config.ray_frame)
+            s.ray_from_camera = RayFromCamera(frame.image.camera, window.Centre());
         const std::optional<double> reference =
             rgbd ? MedianReferenceDepthM(depth_m, &instances, a.instance_id, a.bbox) : std::nullopt;
-        CropToChw(MakeCrop(bgr, depth_m, reference, window, config), out.pixels.data() + k * floats);
+        CropToChw(MakeCrop(bgr, depth_m, reference, window, config),
+                  out.pixels.data() + k * floats);
+        const cv::Mat mask =
+            MakeMaskCrop(instances, a.instance_id, window, config.crop.input_size_px);
+        std::copy(mask.begin<uint8_t>(), mask.end<uint8_t>(),
+                  out.masks.begin() + static_cast<std::ptrdiff_t>(k * mask_bytes));
         out.samples.push_back(s);
     }
     return out;
@@ -145,6 +160,7 @@ SampleSet LoadSampleSet(const fs::path& dataset_dir, const ModelConfig& config,
     for (FrameSamples& fs : per_frame) {
         set.samples.insert(set.samples.end(), fs.samples.begin(), fs.samples.end());
         set.pixels.insert(set.pixels.end(), fs.pixels.begin(), fs.pixels.end());
+        set.masks.insert(set.masks.end(), fs.masks.begin(), fs.masks.end());
         fs = FrameSamples{};
     }
     st.kept = static_cast<int64_t>(set.samples.size());

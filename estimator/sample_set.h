@@ -37,11 +37,15 @@ struct SampleSet {
     std::vector<Sample> samples;
     // samples.size() crops, each channels x size x size floats (CHW), in the order of samples.
     std::vector<float> pixels;
+    // samples.size() masks of size x size bytes, 1 on the fruit's own pixels (MakeMaskCrop), for
+    // augmentation; empty when the set comes from a detector's boxes.
+    std::vector<uint8_t> masks;
     scene::CameraIntrinsics camera;  // of the first frame (for predict's default intrinsics)
 
     int Channels() const { return ChannelCount(config.modality); }
     size_t FloatsPerSample() const {
-        return static_cast<size_t>(Channels()) * config.crop.input_size_px * config.crop.input_size_px;
+        return static_cast<size_t>(Channels()) * config.crop.input_size_px *
+               config.crop.input_size_px;
     }
     const float* Pixels(size_t i) const { return pixels.data() + i * FloatsPerSample(); }
     // The crop as MakeCrop made it (HWC), for figures.

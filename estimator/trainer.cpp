@@ -16,17 +16,34 @@ namespace {
 namespace F = torch::nn::functional;
 using Clock = std::chrono::steady_clock;
 
-double SecondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double SecondsSince(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
-// The crops of a batch with colour, noise and geometry jitter (Augmentation's comment).
-torch::Tensor Augment(const torch::Tensor& x, const Augmentation& a) {
-    const int64_t n = x.size(0);
+}  // namespace
+
+torch::Tensor AugmentBatch(const torch::Tensor& x, const torch::Tensor& mask,
+                           const Augmentation& a) {
+    const int64_t n = x.size(0), s = x.size(2);
     const auto uniform = [&](std::vector<int64_t> shape, double half_width) {
         return (torch::rand(shape) * 2 - 1) * half_width;
     };
     // Back to [0, 1] sRGB (crop.h normalisation), colour changes, forward again.
     torch::Tensor colour = x.slice(1, 0, 3) * 0.25 + 0.5;
-    colour = colour * (1 + uniform({n, 1, 1, 1}, a.brightness)) * (1 + uniform({n, 3, 1, 1}, a.hue));
+    if (mask.defined() && a.background > 0) {
+        const torch::Tensor from = torch::rand({n, 3, 1, 1}), to = torch::rand({n, 3, 1, 1});
+        const torch::Tensor angle = torch::rand({n, 1, 1, 1}) * 2 * std::numbers::pi;
+        const torch::Tensor ramp_u = torch::linspace(-1, 1, s).view({1, 1, 1, s});
+        const torch::Tensor ramp_v = torch::linspace(-1, 1, s).view({1, 1, s, 1});
+        const torch::Tensor t =
+            ((torch::cos(angle) * ramp_u + torch::sin(angle) * ramp_v) / 2 + 0.5).clamp(0, 1);
+        const torch::Tensor painted = from + (to - from) * t + torch::randn({n, 3, s, s}) * 0.04;
+        const torch::Tensor repaint =
+            (torch::rand({n, 1, 1, 1}) < a.background).to(torch::kFloat32) * (1 - mask);
+        colour = colour * (1 - repaint) + painted * repaint;
+    }
+    colour =
+        colour * (1 + uniform({n, 1, 1, 1}, a.brightness)) * (1 + uniform({n, 3, 1, 1}, a.hue));
     colour = colour + torch::randn_like(colour) * a.noise;
     colour = (colour.clamp(0, 1) - 0.5) / 0.25;
     torch::Tensor out = x.size(1) > 3 ? torch::cat({colour, x.slice(1, 3)}, 1) : colour;
@@ -39,11 +56,17 @@ torch::Tensor Augment(const torch::Tensor& x, const Augmentation& a) {
         theta.select(2, 2).copy_(shift);
         const torch::Tensor grid = F::affine_grid(theta, out.sizes(), false);
         const torch::Tensor c = F::grid_sample(out.slice(1, 0, 3), grid,
-                                               F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kZeros).align_corners(false));
+                                               F::GridSampleFuncOptions()
+                                                   .mode(torch::kBilinear)
+                                                   .padding_mode(torch::kZeros)
+                                                   .align_corners(false));
         if (out.size(1) > 3) {
             // Nearest for depth: blending would mix holes (0) into valid depth.
             const torch::Tensor d = F::grid_sample(out.slice(1, 3), grid,
-                                                   F::GridSampleFuncOptions().mode(torch::kNearest).padding_mode(torch::kZeros).align_corners(false));
+                                                   F::GridSampleFuncOptions()
+                                                       .mode(torch::kNearest)
+                                                       .padding_mode(torch::kZeros)
+                                                       .align_corners(false));
             out = torch::cat({c, d}, 1);
         } else {
             out = c;
@@ -51,6 +74,8 @@ torch::Tensor Augment(const torch::Tensor& x, const Augmentation& a) {
     }
     return out.contiguous();
 }
+
+namespace {
 
 struct Split {
     std::vector<int64_t> train, val;
@@ -63,17 +88,20 @@ Split SplitByFrame(const SampleSet& set, double val_split, uint64_t seed) {
     std::sort(frames.begin(), frames.end());
     frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
     if (frames.size() < 2) {
-        ThrowBadInput("the training set has " + std::to_string(frames.size()) +
-                      " frame(s) with usable fruit; at least 2 are needed to hold out a validation split");
+        ThrowBadInput(
+            "the training set has " + std::to_string(frames.size()) +
+            " frame(s) with usable fruit; at least 2 are needed to hold out a validation split");
     }
     std::mt19937_64 rng(seed);
     std::shuffle(frames.begin(), frames.end(), rng);
-    const size_t val_frames = std::clamp<size_t>(static_cast<size_t>(std::llround(val_split * frames.size())),
-                                                 1, frames.size() - 1);
-    const std::set<int64_t> val(frames.begin(), frames.begin() + static_cast<std::ptrdiff_t>(val_frames));
+    const size_t val_frames = std::clamp<size_t>(
+        static_cast<size_t>(std::llround(val_split * frames.size())), 1, frames.size() - 1);
+    const std::set<int64_t> val(frames.begin(),
+                                frames.begin() + static_cast<std::ptrdiff_t>(val_frames));
     Split split;
     for (size_t i = 0; i < set.samples.size(); ++i) {
-        (val.count(set.samples[i].frame_index) ? split.val : split.train).push_back(static_cast<int64_t>(i));
+        (val.count(set.samples[i].frame_index) ? split.val : split.train)
+            .push_back(static_cast<int64_t>(i));
     }
     return split;
 }
@@ -96,7 +124,8 @@ void RestoreState(OrientationNet& net, const std::vector<torch::Tensor>& state) 
 
 void Train(OrientationModel& model, const SampleSet& set, const TrainOptions& options,
            const std::function<void(const EpochReport&)>& on_epoch) {
-    BERRYSYNTH_CHECK(options.max_epochs >= 1 && options.batch_size >= 1 && options.learning_rate > 0);
+    BERRYSYNTH_CHECK(options.max_epochs >= 1 && options.batch_size >= 1 &&
+                     options.learning_rate > 0);
     BERRYSYNTH_CHECK(options.val_split > 0 && options.val_split < 1);
     BERRYSYNTH_CHECK(set.config.modality == model.config().modality &&
                      set.config.crop.input_size_px == model.config().crop.input_size_px);
@@ -107,12 +136,19 @@ void Train(OrientationModel& model, const SampleSet& set, const TrainOptions& op
 
     const int64_t n = static_cast<int64_t>(set.samples.size());
     const int64_t c = set.Channels(), s = set.config.crop.input_size_px;
-    const torch::Tensor data = torch::from_blob(const_cast<float*>(set.pixels.data()), {n, c, s, s}, torch::kFloat32);
+    const torch::Tensor data =
+        torch::from_blob(const_cast<float*>(set.pixels.data()), {n, c, s, s}, torch::kFloat32);
     torch::Tensor labels = torch::empty({n, 3}, torch::kFloat32);
     for (int64_t i = 0; i < n; ++i) {
-        const Eigen::Vector3d t = (set.samples[i].ray_from_camera * set.samples[i].stem_to_tip).normalized();
+        const Eigen::Vector3d t =
+            (set.samples[i].ray_from_camera * set.samples[i].stem_to_tip).normalized();
         for (int k = 0; k < 3; ++k) labels[i][k] = static_cast<float>(t[k]);
     }
+    const bool have_masks = set.masks.size() == static_cast<size_t>(n * s * s);
+    const torch::Tensor masks =
+        have_masks
+            ? torch::from_blob(const_cast<uint8_t*>(set.masks.data()), {n, 1, s, s}, torch::kUInt8)
+            : torch::Tensor();
     const torch::Tensor val_index = torch::tensor(split.val, torch::kInt64);
     const torch::Tensor val_x = data.index_select(0, val_index);
     const torch::Tensor val_y = labels.index_select(0, val_index);
@@ -134,11 +170,18 @@ void Train(OrientationModel& model, const SampleSet& set, const TrainOptions& op
         double loss_sum = 0;
         for (size_t b = 0; b < order.size(); b += options.batch_size) {
             const size_t end = std::min(order.size(), b + options.batch_size);
-            const torch::Tensor index = torch::tensor(std::vector<int64_t>(order.begin() + b, order.begin() + end), torch::kInt64);
+            const torch::Tensor index = torch::tensor(
+                std::vector<int64_t>(order.begin() + b, order.begin() + end), torch::kInt64);
             torch::Tensor x = data.index_select(0, index);
-            if (options.augmentation.enabled) x = Augment(x, options.augmentation);
+            if (options.augmentation.enabled) {
+                x = AugmentBatch(
+                    x,
+                    have_masks ? masks.index_select(0, index).to(torch::kFloat32) : torch::Tensor(),
+                    options.augmentation);
+            }
             optimizer.zero_grad();
-            const torch::Tensor loss = OrientationLoss(net->forward(x), labels.index_select(0, index));
+            const torch::Tensor loss =
+                OrientationLoss(net->forward(x), labels.index_select(0, index));
             loss.backward();
             optimizer.step();
             loss_sum += loss.item<double>() * static_cast<double>(end - b);
@@ -158,7 +201,8 @@ void Train(OrientationModel& model, const SampleSet& set, const TrainOptions& op
             }
         }
         val_loss /= static_cast<double>(split.val.size());
-        const double val_mean_deg = val_angle_sum / static_cast<double>(split.val.size()) * 180 / std::numbers::pi;
+        const double val_mean_deg =
+            val_angle_sum / static_cast<double>(split.val.size()) * 180 / std::numbers::pi;
 
         EpochReport report;
         report.epoch = epoch;
@@ -194,7 +238,8 @@ void Train(OrientationModel& model, const SampleSet& set, const TrainOptions& op
 
     ModelInfo& info = model.info();
     info.coverage = Coverage{};
-    for (int64_t i : split.train) info.coverage.Add(set.samples[i].azimuth_deg, set.samples[i].elevation_deg);
+    for (int64_t i : split.train)
+        info.coverage.Add(set.samples[i].azimuth_deg, set.samples[i].elevation_deg);
     info.camera = set.camera;
     info.train_samples = static_cast<int64_t>(split.train.size());
     info.val_samples = static_cast<int64_t>(split.val.size());

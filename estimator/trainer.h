@@ -20,9 +20,13 @@ namespace berrysynth::estimator {
 struct Augmentation {
     bool enabled = false;
     double brightness = 0.2;  // colour scaled by U(1 - b, 1 + b)
-    double hue = 0.05;        // each colour channel scaled by U(1 - h, 1 + h): a small hue/tint shift
-    double noise = 0.03;      // Gaussian pixel noise, std in units of the sRGB range [0, 1]
-    double jitter = 0.05;     // crop shifted by up to +-jitter of its side and scaled by 1 +- jitter
+    double hue = 0.05;     // each colour channel scaled by U(1 - h, 1 + h): a small hue/tint shift
+    double noise = 0.03;   // Gaussian pixel noise, std in units of the sRGB range [0, 1]
+    double jitter = 0.05;  // crop shifted by up to +-jitter of its side and scaled by 1 +- jitter
+    // Probability that everything but the fruit's own pixels (SampleSet::masks) is repainted with
+    // a random two-colour gradient plus noise: backgrounds the spec never rendered. Colour only;
+    // depth stays as measured.
+    double background = 0.5;
 };
 
 struct TrainOptions {

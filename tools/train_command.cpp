@@ -17,94 +17,138 @@ Command AddTrainCommand(CLI::App& app) {
         estimator::TrainOptions train;
         estimator::SampleFilter filter;
         bool no_batch_norm = false, camera_frame = false, quiet = false;
-        int threads = 2;
+        // One: on a shared machine two OpenMP threads collapse (reference/estimator.md: a train
+        // step 211 -> 376 ms, measured here 250 -> 32 crops/s), and one is reproducible bit for
+        // bit.
+        int threads = 1;
     };
     auto args = std::make_shared<Args>();
-    args->threads = std::min(2, DefaultThreads());
-    CLI::App* sub = app.add_subcommand("train", "Train the stem-to-tip orientation estimator on a dataset");
-    sub->add_option("dataset", args->dataset, "Dataset folder (annotations.json, rgb/, depth/, instances/)")->required();
+    CLI::App* sub =
+        app.add_subcommand("train", "Train the stem-to-tip orientation estimator on a dataset");
+    sub->add_option("dataset", args->dataset,
+                    "Dataset folder (annotations.json, rgb/, depth/, instances/)")
+        ->required();
     sub->add_option("-o,--out", args->model, "Model file to write (.pt)")->required();
     sub->add_option("--modality", args->modality, "Input channels: rgb or rgbd")
-        ->check(CLI::IsMember({"rgb", "rgbd"}))->capture_default_str();
-    sub->add_option("--epochs", args->train.max_epochs, "Most epochs (early stopping may end sooner)")
-        ->check(CLI::Range(1, 10000))->capture_default_str();
-    sub->add_option("--input-size", args->config.crop.input_size_px, "Crop side in pixels, a multiple of 32")
-        ->check(CLI::Range(32, 512))->capture_default_str();
-    sub->add_option("--width", args->config.width, "Width multiplier of VGG16's channels (1 = VGG16)")
-        ->check(CLI::Range(0.01, 1.0))->capture_default_str();
-    sub->add_option("--val-split", args->train.val_split, "Fraction of frames held out for validation")
-        ->check(CLI::Range(0.01, 0.9))->capture_default_str();
-    sub->add_option("--seed", args->train.seed, "Seed for weights, split, batch order, augmentation")->capture_default_str();
-    sub->add_option("--batch-size", args->train.batch_size, "Training batch size")->check(CLI::Range(1, 4096))->capture_default_str();
-    sub->add_option("--lr", args->train.learning_rate, "Adam learning rate")->check(CLI::PositiveNumber)->capture_default_str();
-    sub->add_option("--patience", args->train.patience, "Stop after this many epochs without a better validation loss")
-        ->check(CLI::Range(1, 10000))->capture_default_str();
-    sub->add_option("--lr-patience", args->train.lr_patience, "Halve the learning rate after this many epochs without improvement (0: never)")
-        ->check(CLI::Range(0, 10000))->capture_default_str();
-    sub->add_option("--margin", args->config.crop.margin, "Context around the box per side, fraction of its longer side")
-        ->check(CLI::Range(0.0, 2.0))->capture_default_str();
-    sub->add_option("--dropout", args->config.dropout, "Dropout before the hidden FC layers (0: off)")
-        ->check(CLI::Range(0.0, 0.9))->capture_default_str();
+        ->check(CLI::IsMember({"rgb", "rgbd"}))
+        ->capture_default_str();
+    sub->add_option("--epochs", args->train.max_epochs,
+                    "Most epochs (early stopping may end sooner)")
+        ->check(CLI::Range(1, 10000))
+        ->capture_default_str();
+    sub->add_option("--input-size", args->config.crop.input_size_px,
+                    "Crop side in pixels, a multiple of 32")
+        ->check(CLI::Range(32, 512))
+        ->capture_default_str();
+    sub->add_option("--width", args->config.width,
+                    "Width multiplier of VGG16's channels (1 = VGG16)")
+        ->check(CLI::Range(0.01, 1.0))
+        ->capture_default_str();
+    sub->add_option("--val-split", args->train.val_split,
+                    "Fraction of frames held out for validation")
+        ->check(CLI::Range(0.01, 0.9))
+        ->capture_default_str();
+    sub->add_option("--seed", args->train.seed,
+                    "Seed for weights, split, batch order, augmentation")
+        ->capture_default_str();
+    sub->add_option("--batch-size", args->train.batch_size, "Training batch size")
+        ->check(CLI::Range(1, 4096))
+        ->capture_default_str();
+    sub->add_option("--lr", args->train.learning_rate, "Adam learning rate")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    sub->add_option("--patience", args->train.patience,
+                    "Stop after this many epochs without a better validation loss")
+        ->check(CLI::Range(1, 10000))
+        ->capture_default_str();
+    sub->add_option("--lr-patience", args->train.lr_patience,
+                    "Halve the learning rate after this many epochs without improvement (0: never)")
+        ->check(CLI::Range(0, 10000))
+        ->capture_default_str();
+    sub->add_option("--margin", args->config.crop.margin,
+                    "Context around the box per side, fraction of its longer side")
+        ->check(CLI::Range(0.0, 2.0))
+        ->capture_default_str();
+    sub->add_option("--dropout", args->config.dropout,
+                    "Dropout before the hidden FC layers (0: off)")
+        ->check(CLI::Range(0.0, 0.9))
+        ->capture_default_str();
     sub->add_flag("--no-batch-norm", args->no_batch_norm, "No BatchNorm after the convolutions");
-    sub->add_flag("--camera-frame", args->camera_frame, "Learn camera-frame labels directly instead of the crop ray's frame");
-    sub->add_flag("--augment", args->train.augmentation.enabled, "Brightness, tint, noise and crop jitter on training crops");
-    sub->add_option("--min-visib", args->filter.min_visib_fract, "Skip fruit less visible than this (visib_fract)")
-        ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+    sub->add_flag("--camera-frame", args->camera_frame,
+                  "Learn camera-frame labels directly instead of the crop ray's frame");
+    sub->add_flag("--augment", args->train.augmentation.enabled,
+                  "Brightness, tint, noise and crop jitter on training crops");
+    sub->add_option("--min-visib", args->filter.min_visib_fract,
+                    "Skip fruit less visible than this (visib_fract)")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
     sub->add_option("--min-area", args->filter.min_area_px, "Skip fruit with fewer visible pixels")
-        ->check(CLI::Range(int64_t{1}, int64_t{1} << 30))->capture_default_str();
-    sub->add_option("--threads", args->threads, "Torch and image-decoding threads (1 is reproducible bit for bit)")
-        ->check(CLI::Range(1, 64))->capture_default_str();
+        ->check(CLI::Range(int64_t{1}, int64_t{1} << 30))
+        ->capture_default_str();
+    sub->add_option(
+           "--threads", args->threads,
+           "Torch threads (2 is ~1.3x faster on an idle machine, far slower on a busy one)")
+        ->check(CLI::Range(1, 64))
+        ->capture_default_str();
     sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
-    return {sub, [args] {
-                Args& a = *args;
-                if (a.config.crop.input_size_px % 32 != 0) {
-                    throw CLI::ValidationError("--input-size", "must be a multiple of 32 (five 2x2 poolings)");
-                }
-                estimator::ConfigureRuntime(a.threads);
-                a.config.modality = estimator::ParseModality(a.modality);
-                a.config.batch_norm = !a.no_batch_norm;
-                a.config.ray_frame = !a.camera_frame;
-                estimator::LoadStats stats;
-                const estimator::SampleSet set = estimator::LoadSampleSet(a.dataset, a.config, a.filter, a.threads, &stats);
-                if (!a.quiet) {
-                    std::fprintf(stderr,
-                                 "berrysynth: %lld frames, %lld fruit, %lld crops (%lld less visible than %.2f, "
-                                 "%lld under %lld px) in %.1f s\n",
-                                 static_cast<long long>(stats.frames), static_cast<long long>(stats.fruit),
-                                 static_cast<long long>(stats.kept), static_cast<long long>(stats.dropped_visibility),
-                                 a.filter.min_visib_fract, static_cast<long long>(stats.dropped_area),
-                                 static_cast<long long>(a.filter.min_area_px), stats.seconds);
-                }
-                estimator::OrientationModel model(a.config, a.train.seed);
-                model.info().filter = a.filter;
-                model.info().dataset = a.dataset;
-                if (!a.quiet) {
-                    std::fprintf(stderr, "berrysynth: %s, %d px, width %g, %lld parameters, %d thread(s)\n",
-                                 a.modality.c_str(), a.config.crop.input_size_px, a.config.width,
-                                 static_cast<long long>(model.ParameterCount()), a.threads);
-                }
-                estimator::Train(model, set, a.train, [&](const estimator::EpochReport& r) {
-                    if (a.quiet) return;
-                    std::fprintf(stderr,
-                                 "epoch %3d/%d  train loss %.4f  val loss %.4f  val mean %5.1f deg  lr %.2g  "
-                                 "%4.0f samples/s  %5.1f s%s\n",
-                                 r.epoch, r.max_epochs, r.train_loss, r.val_loss, r.val_mean_deg, r.learning_rate,
-                                 r.train_samples_per_s, r.seconds, r.best ? "  *" : "");
-                });
-                const std::filesystem::path out(a.model);
-                if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
-                model.Save(out);
-                if (!a.quiet) {
-                    const estimator::ModelInfo& info = model.info();
-                    std::fprintf(stderr,
-                                 "berrysynth: best epoch %d of %d (val mean %.1f deg), %lld train / %lld val "
-                                 "crops, %.0f s; model written to %s\n",
-                                 info.best_epoch, info.epochs_run, info.best_val_mean_deg,
-                                 static_cast<long long>(info.train_samples), static_cast<long long>(info.val_samples),
-                                 info.train_seconds, a.model.c_str());
-                }
-                return 0;
-            }};
+    return {
+        sub, [args] {
+            Args& a = *args;
+            if (a.config.crop.input_size_px % 32 != 0) {
+                throw CLI::ValidationError("--input-size",
+                                           "must be a multiple of 32 (five 2x2 poolings)");
+            }
+            estimator::ConfigureRuntime(a.threads);
+            a.config.modality = estimator::ParseModality(a.modality);
+            a.config.batch_norm = !a.no_batch_norm;
+            a.config.ray_frame = !a.camera_frame;
+            estimator::LoadStats stats;
+            const estimator::SampleSet set =
+                estimator::LoadSampleSet(a.dataset, a.config, a.filter, DefaultThreads(), &stats);
+            if (!a.quiet) {
+                std::fprintf(
+                    stderr,
+                    "berrysynth: %lld frames, %lld fruit, %lld crops (%lld less visible than %.2f, "
+                    "%lld under %lld px) in %.1f s\n",
+                    static_cast<long long>(stats.frames), static_cast<long long>(stats.fruit),
+                    static_cast<long long>(stats.kept),
+                    static_cast<long long>(stats.dropped_visibility), a.filter.min_visib_fract,
+                    static_cast<long long>(stats.dropped_area),
+                    static_cast<long long>(a.filter.min_area_px), stats.seconds);
+            }
+            estimator::OrientationModel model(a.config, a.train.seed);
+            model.info().filter = a.filter;
+            model.info().dataset = a.dataset;
+            if (!a.quiet) {
+                std::fprintf(stderr,
+                             "berrysynth: %s, %d px, width %g, %lld parameters, %d thread(s)\n",
+                             a.modality.c_str(), a.config.crop.input_size_px, a.config.width,
+                             static_cast<long long>(model.ParameterCount()), a.threads);
+            }
+            estimator::Train(model, set, a.train, [&](const estimator::EpochReport& r) {
+                if (a.quiet) return;
+                std::fprintf(
+                    stderr,
+                    "epoch %3d/%d  train loss %.4f  val loss %.4f  val mean %5.1f deg  lr %.2g  "
+                    "%4.0f samples/s  %5.1f s%s\n",
+                    r.epoch, r.max_epochs, r.train_loss, r.val_loss, r.val_mean_deg,
+                    r.learning_rate, r.train_samples_per_s, r.seconds, r.best ? "  *" : "");
+            });
+            const std::filesystem::path out(a.model);
+            if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+            model.Save(out);
+            if (!a.quiet) {
+                const estimator::ModelInfo& info = model.info();
+                std::fprintf(
+                    stderr,
+                    "berrysynth: best epoch %d of %d (val mean %.1f deg), %lld train / %lld val "
+                    "crops, %.0f s; model written to %s\n",
+                    info.best_epoch, info.epochs_run, info.best_val_mean_deg,
+                    static_cast<long long>(info.train_samples),
+                    static_cast<long long>(info.val_samples), info.train_seconds, a.model.c_str());
+            }
+            return 0;
+        }};
 }
 
 }  // namespace berrysynth::tools

@@ -27,7 +27,7 @@ TEST(CropTest, WindowIsASquareAroundTheBoxWithMarginPerSide) {
     const double inset = n * 0.15 / 1.3;
     const Eigen::Vector2d left_top = w.SourceToCrop({99.5, 49.5}, n);
     const Eigen::Vector2d right_bottom = w.SourceToCrop({139.5, 69.5}, n);
-    EXPECT_NEAR(left_top.x(), inset - 0.5, 1e-9);       // output pixel edges are at j - 0.5
+    EXPECT_NEAR(left_top.x(), inset - 0.5, 1e-9);  // output pixel edges are at j - 0.5
     EXPECT_NEAR(right_bottom.x(), n - inset - 0.5, 1e-9);
     EXPECT_NEAR(left_top.y() + right_bottom.y(), n - 1, 1e-9);  // the short side is centred
     EXPECT_NEAR(right_bottom.y() - left_top.y(), n * 20 / 52.0, 1e-9);
@@ -57,12 +57,14 @@ TEST(CropTest, TheBoxContentLandsWhereTheGeometrySays) {
         }
     }
     // Symmetric about the centre, as the box is.
-    for (int j = 0; j < 32; ++j) EXPECT_NEAR(crop.at<cv::Vec3f>(32, j)[0], crop.at<cv::Vec3f>(32, 63 - j)[0], 1e-3);
+    for (int j = 0; j < 32; ++j)
+        EXPECT_NEAR(crop.at<cv::Vec3f>(32, j)[0], crop.at<cv::Vec3f>(32, 63 - j)[0], 1e-3);
 }
 
 TEST(CropTest, ChannelsStayApartInBgrOrder) {
     cv::Mat bgr(50, 50, CV_8UC3, cv::Scalar(255, 128, 0));
-    const cv::Mat crop = MakeCrop(bgr, cv::Mat(), std::nullopt, SquareCropWindow(std::array<int, 4>{10, 10, 30, 30}, 0.1),
+    const cv::Mat crop = MakeCrop(bgr, cv::Mat(), std::nullopt,
+                                  SquareCropWindow(std::array<int, 4>{10, 10, 30, 30}, 0.1),
                                   Config(Modality::kRgb, 32, 0.1));
     const cv::Vec3f c = crop.at<cv::Vec3f>(16, 16);
     EXPECT_NEAR(c[0], (1 - 0.5) / 0.25, 1e-4);
@@ -75,7 +77,8 @@ TEST(CropTest, ChannelsStayApartInBgrOrder) {
 TEST(CropTest, OutsideTheImageIsZero) {
     cv::Mat bgr(100, 100, CV_8UC3, cv::Scalar(200, 200, 200));
     const ModelConfig config = Config(Modality::kRgb, 32, 0.5);
-    const cv::Mat crop = MakeCrop(bgr, cv::Mat(), std::nullopt, SquareCropWindow(std::array<int, 4>{0, 0, 20, 20}, 0.5), config);
+    const cv::Mat crop = MakeCrop(bgr, cv::Mat(), std::nullopt,
+                                  SquareCropWindow(std::array<int, 4>{0, 0, 20, 20}, 0.5), config);
     // Window side 40 from u = -10.5: its first 10 source px (8 output px) lie outside the image.
     EXPECT_EQ(crop.at<cv::Vec3f>(5, 5)[0], 0.0f);
     EXPECT_NEAR(crop.at<cv::Vec3f>(20, 20)[0], (200 / 255.0 - 0.5) / 0.25, 1e-4);
@@ -87,8 +90,8 @@ TEST(CropTest, DepthIsRelativeToTheFruitsMedianAndScaled) {
     c.depth_clamp = 3;
     EXPECT_NEAR(NormaliseDepth(0.53f, 0.5, c), 1.0f, 1e-5);
     EXPECT_NEAR(NormaliseDepth(0.485f, 0.5, c), -0.5f, 1e-5);
-    EXPECT_FLOAT_EQ(NormaliseDepth(2.0f, 0.5, c), 3.0f);     // the background is clamped
-    EXPECT_FLOAT_EQ(NormaliseDepth(0.0f, 0.5, c), 0.0f);     // invalid
+    EXPECT_FLOAT_EQ(NormaliseDepth(2.0f, 0.5, c), 3.0f);           // the background is clamped
+    EXPECT_FLOAT_EQ(NormaliseDepth(0.0f, 0.5, c), 0.0f);           // invalid
     EXPECT_FLOAT_EQ(NormaliseDepth(0.6f, std::nullopt, c), 0.0f);  // no reference
 }
 
@@ -109,7 +112,8 @@ TEST(CropTest, MedianVisibleDepthUsesOnlyTheFruitsValidPixels) {
     // Without instances: the box's central half (rows and columns 2..6 of a 10 px box minus edges).
     cv::Mat plane(10, 10, CV_32F, cv::Scalar(2.0f));
     plane(cv::Rect(2, 2, 5, 5)).setTo(0.4f);
-    EXPECT_FLOAT_EQ(static_cast<float>(*MedianReferenceDepthM(plane, nullptr, 0, {0, 0, 10, 10})), 0.4f);
+    EXPECT_FLOAT_EQ(static_cast<float>(*MedianReferenceDepthM(plane, nullptr, 0, {0, 0, 10, 10})),
+                    0.4f);
 }
 
 TEST(CropTest, DepthChannelKeepsHolesAtZero) {
@@ -117,7 +121,8 @@ TEST(CropTest, DepthChannelKeepsHolesAtZero) {
     cv::Mat depth(60, 60, CV_32F, cv::Scalar(0.53f));
     depth(cv::Rect(0, 0, 30, 60)).setTo(0.0f);  // left half invalid
     const ModelConfig config = Config(Modality::kRgbd, 32, 0.0);
-    const cv::Mat crop = MakeCrop(bgr, depth, 0.5, SquareCropWindow(std::array<int, 4>{10, 10, 40, 40}, 0.0), config);
+    const cv::Mat crop = MakeCrop(
+        bgr, depth, 0.5, SquareCropWindow(std::array<int, 4>{10, 10, 40, 40}, 0.0), config);
     ASSERT_EQ(crop.type(), CV_32FC4);
     EXPECT_EQ(crop.at<cv::Vec4f>(16, 2)[3], 0.0f);
     EXPECT_NEAR(crop.at<cv::Vec4f>(16, 30)[3], 1.0f, 1e-5);
@@ -128,11 +133,25 @@ TEST(CropTest, DepthChannelKeepsHolesAtZero) {
     }
 }
 
+TEST(CropTest, MaskCropMarksTheFruitsOwnPixels) {
+    cv::Mat ids(100, 100, CV_16U, cv::Scalar(0));
+    ids(cv::Rect(40, 40, 20, 20)).setTo(5);
+    ids(cv::Rect(60, 40, 10, 20)).setTo(6);  // a neighbour
+    const cv::Mat m =
+        MakeMaskCrop(ids, 5, SquareCropWindow(std::array<int, 4>{40, 40, 20, 20}, 0.5), 40);
+    ASSERT_EQ(m.type(), CV_8UC1);
+    EXPECT_EQ(m.at<uint8_t>(20, 20), 1);
+    EXPECT_EQ(m.at<uint8_t>(20, 35), 0);  // the neighbour
+    EXPECT_EQ(m.at<uint8_t>(2, 2), 0);
+    EXPECT_EQ(cv::countNonZero(m), 400);  // 20 x 20 source px at 1 px per px
+}
+
 TEST(CropTest, RayFrameTakesTheCropRayToZ) {
     scene::CameraIntrinsics k;  // 640 x 480, f 616, centre (319.5, 239.5)
     EXPECT_TRUE(RayFromCamera(k, {319.5, 239.5}).isApprox(Eigen::Matrix3d::Identity(), 1e-12));
     const Eigen::Vector2d uv(600, 100);
-    const Eigen::Vector3d ray = Eigen::Vector3d((600 - 319.5) / 616, (100 - 239.5) / 616, 1).normalized();
+    const Eigen::Vector3d ray =
+        Eigen::Vector3d((600 - 319.5) / 616, (100 - 239.5) / 616, 1).normalized();
     const Eigen::Matrix3d r = RayFromCamera(k, uv);
     EXPECT_TRUE((r * ray).isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
     EXPECT_NEAR(r.determinant(), 1, 1e-12);

@@ -24,7 +24,8 @@ ModelConfig SmallConfig(Modality modality, bool batch_norm) {
 // Random crops in the SampleSet layout.
 std::vector<float> RandomCrops(int n, const ModelConfig& c) {
     torch::manual_seed(99);
-    const torch::Tensor t = torch::randn({n, ChannelCount(c.modality), c.crop.input_size_px, c.crop.input_size_px});
+    const torch::Tensor t =
+        torch::randn({n, ChannelCount(c.modality), c.crop.input_size_px, c.crop.input_size_px});
     return std::vector<float>(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
 }
 
@@ -32,7 +33,8 @@ TEST(NetworkTest, LossAndGradientMatchHandValues) {
     // p1 = (1, 2, 2), |p1| = 3, t1 = z: cos 2/3, loss 1/6.
     // p2 = (3, 0, 4), |p2| = 5, t2 = x: cos 3/5, loss 1/5.
     // dL_i/dp = -(t / |p| - (p . t) p / |p|^3) / 2, and the batch mean halves each.
-    torch::Tensor raw = torch::tensor({{1.0, 2.0, 2.0}, {3.0, 0.0, 4.0}}, torch::kFloat64).requires_grad_(true);
+    torch::Tensor raw =
+        torch::tensor({{1.0, 2.0, 2.0}, {3.0, 0.0, 4.0}}, torch::kFloat64).requires_grad_(true);
     const torch::Tensor target = torch::tensor({{0.0, 0.0, 1.0}, {1.0, 0.0, 0.0}}, torch::kFloat64);
     const torch::Tensor loss = OrientationLoss(raw, target);
     EXPECT_NEAR(loss.item<double>(), (1.0 / 6 + 1.0 / 5) / 2, 1e-12);
@@ -40,7 +42,8 @@ TEST(NetworkTest, LossAndGradientMatchHandValues) {
     const torch::Tensor g = raw.grad();
     const double expected[2][3] = {{1.0 / 27, 2.0 / 27, -5.0 / 54}, {-8.0 / 125, 0, 6.0 / 125}};
     for (int i = 0; i < 2; ++i) {
-        for (int k = 0; k < 3; ++k) EXPECT_NEAR(g[i][k].item<double>(), expected[i][k] / 2, 1e-12) << i << "," << k;
+        for (int k = 0; k < 3; ++k)
+            EXPECT_NEAR(g[i][k].item<double>(), expected[i][k] / 2, 1e-12) << i << "," << k;
     }
 }
 
@@ -56,9 +59,9 @@ TEST(NetworkTest, ShapeAndParameterCountFollowVgg16TimesWidth) {
     EXPECT_EQ(HiddenWidth(0.125), 512);
     OrientationNet net(c);
     // 13 convolutions without bias (BatchNorm follows), 13 BatchNorms, 3 linear layers.
-    const std::vector<std::pair<int64_t, int64_t>> convs = {{4, 8},   {8, 8},   {8, 16},  {16, 16}, {16, 32},
-                                                            {32, 32}, {32, 32}, {32, 64}, {64, 64}, {64, 64},
-                                                            {64, 64}, {64, 64}, {64, 64}};
+    const std::vector<std::pair<int64_t, int64_t>> convs = {
+        {4, 8},   {8, 8},   {8, 16},  {16, 16}, {16, 32}, {32, 32}, {32, 32},
+        {32, 64}, {64, 64}, {64, 64}, {64, 64}, {64, 64}, {64, 64}};
     int64_t expected = 0;
     for (const auto& [in, out] : convs) expected += in * out * 9 + 2 * out;
     expected += (64 * 2 * 2) * 512 + 512 + 512 * 512 + 512 + 512 * 3 + 3;
@@ -139,8 +142,31 @@ TEST(NetworkTest, LoadRejectsAFileThatIsNoModel) {
         FAIL();
     } catch (const Error& e) {
         EXPECT_EQ(e.kind(), Error::Kind::kBadInput);
-        EXPECT_NE(std::string(e.what()).find("junk.pt: cannot read the model"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("junk.pt: cannot read the model"), std::string::npos)
+            << e.what();
     }
+}
+
+TEST(NetworkTest, BackgroundAugmentationRepaintsOnlyAroundTheFruit) {
+    torch::manual_seed(1);
+    const torch::Tensor x = torch::randn({4, 4, 16, 16}) * 0.3;
+    torch::Tensor mask = torch::zeros({4, 1, 16, 16});
+    mask.slice(2, 4, 12).slice(3, 4, 12).fill_(1);
+    Augmentation a;
+    a.enabled = true;
+    a.brightness = a.hue = a.noise = a.jitter = 0;
+    a.background = 1;
+    const torch::Tensor y = AugmentBatch(x, mask, a);
+    const torch::Tensor fruit = mask.expand({4, 3, 16, 16}).to(torch::kBool);
+    EXPECT_LT((y.slice(1, 0, 3) - x.slice(1, 0, 3)).masked_select(fruit).abs().max().item<double>(),
+              1e-5);
+    EXPECT_GT(
+        (y.slice(1, 0, 3) - x.slice(1, 0, 3)).masked_select(~fruit).abs().mean().item<double>(),
+        0.1);
+    EXPECT_TRUE(torch::equal(y.slice(1, 3), x.slice(1, 3)));  // depth is geometry: untouched
+    a.background = 0;
+    EXPECT_LT((AugmentBatch(x, mask, a) - x).abs().max().item<double>(),
+              1e-5);  // all off: identity
 }
 
 }  // namespace

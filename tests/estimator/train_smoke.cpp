@@ -30,27 +30,34 @@ TEST(EstimatorSmokeTest, RenderTrainEvalPredict) {
     const fs::path dir = ScratchDir();
     const fs::path data = dir / "data", model = dir / "model.pt", eval = dir / "eval";
     // 50 frames of 6 berries: about 300 crops.
-    const CommandResult render = RunBerrysynth("render scenes/paper/train.yaml -o " + Q(data) + " -n 50 --seed 7 -q");
+    const CommandResult render =
+        RunBerrysynth("render scenes/paper/train.yaml -o " + Q(data) + " -n 50 --seed 7 -q");
     ASSERT_EQ(render.exit_code, 0) << render.output;
 
     // One thread: ctest runs tests side by side, and two OpenMP threads on a busy core collapse.
-    const CommandResult train = RunBerrysynth("train " + Q(data) + " -o " + Q(model) +
-                                              " --modality rgbd --epochs 4 --patience 10 --threads 1 --seed 3");
+    const CommandResult train =
+        RunBerrysynth("train " + Q(data) + " -o " + Q(model) +
+                      " --modality rgbd --epochs 4 --patience 10 --threads 1 --seed 3");
     ASSERT_EQ(train.exit_code, 0) << train.output;
-    const std::regex epoch_line(R"(epoch +(\d+)/4 +train loss ([0-9.]+) +val loss ([0-9.]+) +val mean +([0-9.]+) deg)");
+    const std::regex epoch_line(
+        R"(epoch +(\d+)/4 +train loss ([0-9.]+) +val loss ([0-9.]+) +val mean +([0-9.]+) deg)");
     std::vector<double> val_loss;
-    for (std::sregex_iterator it(train.output.begin(), train.output.end(), epoch_line), end; it != end; ++it) {
+    for (std::sregex_iterator it(train.output.begin(), train.output.end(), epoch_line), end;
+         it != end; ++it) {
         val_loss.push_back(std::stod((*it)[3]));
     }
     ASSERT_EQ(val_loss.size(), 4u) << train.output;
-    EXPECT_LT(*std::min_element(val_loss.begin() + 1, val_loss.end()), val_loss.front()) << train.output;
+    EXPECT_LT(*std::min_element(val_loss.begin() + 1, val_loss.end()), val_loss.front())
+        << train.output;
     ASSERT_TRUE(fs::is_regular_file(model));
 
-    const CommandResult evaluation = RunBerrysynth("eval " + Q(model) + " " + Q(data) + " -o " + Q(eval) + " --threads 1");
+    const CommandResult evaluation =
+        RunBerrysynth("eval " + Q(model) + " " + Q(data) + " -o " + Q(eval) + " --threads 1");
     ASSERT_EQ(evaluation.exit_code, 0) << evaluation.output;
     const json metrics = ReadJson(eval / "metrics.json");
-    for (const char* key : {"n", "mean_deg", "median_deg", "p90_deg", "acc_10deg", "acc_20deg",
-                            "ms_per_sample_batch1", "samples_per_s_batch64", "modality", "input_size"}) {
+    for (const char* key :
+         {"n", "mean_deg", "median_deg", "p90_deg", "acc_10deg", "acc_20deg",
+          "ms_per_sample_batch1", "samples_per_s_batch64", "modality", "input_size"}) {
         EXPECT_TRUE(metrics.contains(key)) << key;
     }
     EXPECT_EQ(metrics["modality"], "rgbd");
@@ -70,13 +77,15 @@ TEST(EstimatorSmokeTest, RenderTrainEvalPredict) {
     const json annotations = ReadJson(data / "annotations.json");
     json boxes = json::array();
     for (const json& a : annotations["annotations"]) {
-        if (a["image_id"] == 1) boxes.push_back({{"image_id", 1}, {"bbox", a["bbox"]}, {"score", 0.9}});
+        if (a["image_id"] == 1)
+            boxes.push_back({{"image_id", 1}, {"bbox", a["bbox"]}, {"score", 0.9}});
     }
     ASSERT_FALSE(boxes.empty());
     std::ofstream(dir / "boxes.json") << boxes.dump();
-    const CommandResult predict = RunBerrysynth("predict " + Q(model) + " --rgb " + Q(data / "rgb/000000.png") +
-                                                " --depth " + Q(data / "depth/000000.png") + " --boxes " +
-                                                Q(dir / "boxes.json") + " -o " + Q(dir / "predicted.json"));
+    const CommandResult predict =
+        RunBerrysynth("predict " + Q(model) + " --rgb " + Q(data / "rgb/000000.png") + " --depth " +
+                      Q(data / "depth/000000.png") + " --boxes " + Q(dir / "boxes.json") + " -o " +
+                      Q(dir / "predicted.json"));
     ASSERT_EQ(predict.exit_code, 0) << predict.output;
     const json predicted = ReadJson(dir / "predicted.json");
     ASSERT_EQ(predicted.size(), boxes.size());
@@ -88,12 +97,14 @@ TEST(EstimatorSmokeTest, RenderTrainEvalPredict) {
 
 TEST(EstimatorSmokeTest, BadInputsExitTwo) {
     const fs::path dir = ScratchDir();
-    const CommandResult missing = RunBerrysynth("train " + Q(dir / "nothing") + " -o " + Q(dir / "m.pt"));
+    const CommandResult missing =
+        RunBerrysynth("train " + Q(dir / "nothing") + " -o " + Q(dir / "m.pt"));
     EXPECT_EQ(missing.exit_code, 2) << missing.output;
     EXPECT_EQ(RunBerrysynth("train " + Q(dir) + " -o m.pt --input-size 70").exit_code, 1);
     EXPECT_EQ(RunBerrysynth("train " + Q(dir) + " -o m.pt --modality depth").exit_code, 1);
     std::ofstream(dir / "junk.pt") << "junk";
-    const CommandResult junk = RunBerrysynth("eval " + Q(dir / "junk.pt") + " " + Q(dir) + " -o " + Q(dir / "e"));
+    const CommandResult junk =
+        RunBerrysynth("eval " + Q(dir / "junk.pt") + " " + Q(dir) + " -o " + Q(dir / "e"));
     EXPECT_EQ(junk.exit_code, 2) << junk.output;
     EXPECT_NE(junk.output.find("junk.pt: cannot read the model"), std::string::npos) << junk.output;
 }

@@ -40,7 +40,8 @@ SampleSet ToySet(int n, uint64_t seed) {
                 px[0 * s * s + v * s + u] = static_cast<float>(along);
                 px[1 * s * s + v * s + u] = static_cast<float>(-along);
                 px[2 * s * s + v * s + u] = static_cast<float>(x * y);
-                px[3 * s * s + v * s + u] = static_cast<float>(sample.stem_to_tip.z() * (1 - x * x - y * y));
+                px[3 * s * s + v * s + u] =
+                    static_cast<float>(sample.stem_to_tip.z() * (1 - x * x - y * y));
             }
         }
         set.samples.push_back(sample);
@@ -87,8 +88,10 @@ TEST(TrainerTest, OneThreadIsBitForBitReproducible) {
     const SampleSet set = ToySet(120, 2);
     const ToyRun a = TrainToy(set, 1, 2), b = TrainToy(set, 1, 2);
     ASSERT_EQ(a.epochs.size(), b.epochs.size());
-    for (size_t e = 0; e < a.epochs.size(); ++e) EXPECT_EQ(a.epochs[e].val_loss, b.epochs[e].val_loss);
-    for (size_t i = 0; i < a.predictions.size(); ++i) EXPECT_EQ(a.predictions[i], b.predictions[i]) << i;
+    for (size_t e = 0; e < a.epochs.size(); ++e)
+        EXPECT_EQ(a.epochs[e].val_loss, b.epochs[e].val_loss);
+    for (size_t i = 0; i < a.predictions.size(); ++i)
+        EXPECT_EQ(a.predictions[i], b.predictions[i]) << i;
 }
 
 TEST(TrainerTest, TwoThreadsAgreeToRounding) {
@@ -96,7 +99,8 @@ TEST(TrainerTest, TwoThreadsAgreeToRounding) {
     const SampleSet set = ToySet(120, 2);
     const ToyRun a = TrainToy(set, 2, 2), b = TrainToy(set, 2, 2);
     double worst = 0;
-    for (size_t i = 0; i < a.predictions.size(); ++i) worst = std::max(worst, (a.predictions[i] - b.predictions[i]).norm());
+    for (size_t i = 0; i < a.predictions.size(); ++i)
+        worst = std::max(worst, (a.predictions[i] - b.predictions[i]).norm());
     RecordProperty("max_prediction_difference", std::to_string(worst));
     EXPECT_LT(worst, 1e-3);
     ConfigureRuntime(1);
