@@ -8,6 +8,7 @@
 #include <exception>
 #include <thread>
 
+#include "exporters/progress.h"
 #include "renderer/renderer.h"
 #include "scene/asset_library.h"
 #include "scene/sampler.h"
@@ -94,7 +95,7 @@ private:
 
 void RunRender(const RenderOptions& options) {
     // Everything that can be wrong with the input is found here, before the output exists.
-    scene::SceneSpec spec = scene::LoadSceneSpec(options.spec);
+    scene::SceneSpec spec = scene::LoadSceneSpec(options.spec, options.overrides);
     if (options.frames) spec.frames = *options.frames;
     if (options.seed) spec.seed = *options.seed;
     const scene::AssetLibrary assets(spec);
@@ -116,21 +117,20 @@ void RunRender(const RenderOptions& options) {
     {
         const int writers = std::max(1, options.threads - 1);
         WriteQueue queue(writer, writers, static_cast<size_t>(writers) + 1);
-        const auto start = std::chrono::steady_clock::now();
-        int64_t rendered = 0;
+        Progress own(end - first, Progress::StyleFor(options.quiet));
+        Progress& progress = options.progress ? *options.progress : own;
         for (int64_t i = first; i < end && !queue.Failed(); ++i) {
-            if (writer.HasFrame(i)) continue;
+            if (writer.HasFrame(i)) {
+                progress.Skip(1);
+                continue;
+            }
             scene::FrameDescription frame = scene::SampleFrame(spec, assets, i);
             renderer::RenderedFrame buffers = renderer.Render(frame);
             queue.Push(std::move(frame), std::move(buffers));
-            ++rendered;
-            if (!options.quiet && (rendered % 100 == 0 || i + 1 == end)) {
-                const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-                std::fprintf(stderr, "berrysynth: frame %lld of [%lld, %lld) (%.1f frames/s)\n", static_cast<long long>(i),
-                             static_cast<long long>(first), static_cast<long long>(end), rendered / std::max(s, 1e-9));
-            }
+            progress.Advance();
         }
         queue.Close();
+        if (!options.progress) own.Finish();
     }
     writer.Finish();
 }

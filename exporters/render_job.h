@@ -5,8 +5,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <vector>
 
 #include "exporters/dataset_writer.h"
+#include "exporters/progress.h"
+#include "scene/spec/scene_spec.h"
 
 namespace berrysynth::exporters {
 
@@ -21,6 +24,8 @@ struct RenderOptions {
     int threads = 2;
     OutputMode mode = OutputMode::kNew;
     bool quiet = false;
+    std::vector<scene::SpecOverride> overrides;  // put into the spec as it loads (a sweep point)
+    Progress* progress = nullptr;  // report frames here (a sweep's total); null: a bar of its own
 };
 
 // Throws Error on bad input (before anything is written) or on I/O failure (finished frames

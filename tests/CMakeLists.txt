@@ -28,3 +28,6 @@ target_compile_definitions(estimator_smoke_tests PRIVATE
     BERRYSYNTH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" BERRYSYNTH_BINARY_DIR="${CMAKE_BINARY_DIR}")
 add_dependencies(estimator_smoke_tests berrysynth)
 gtest_discover_tests(estimator_smoke_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+# The Slurm recipe on a real local Slurm: label `slurm`, run by .ci/run after tools/test.
+add_test(NAME slurm_array_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/slurm_test.sh $<TARGET_FILE:berrysynth>)
+set_tests_properties(slurm_array_render PROPERTIES LABELS slurm TIMEOUT 300 SKIP_RETURN_CODE 77)

@@ -25,5 +25,6 @@ Command AddMergeCommand(CLI::App& app);
 Command AddStatsCommand(CLI::App& app);
 Command AddPreviewCommand(CLI::App& app);
 Command AddReportCommand(CLI::App& app);
+Command AddSweepCommand(CLI::App& app);
 
 }  // namespace berrysynth::tools

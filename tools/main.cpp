@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
         tools::AddStatsCommand(app),
         tools::AddPreviewCommand(app),
         tools::AddReportCommand(app),
+        tools::AddSweepCommand(app),
     };
     try {
         app.parse(argc, argv);

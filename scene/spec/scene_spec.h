@@ -143,11 +143,22 @@ struct SceneSpec {
 // Limits that protect a machine from a typo; each message names the key to change.
 inline constexpr int kMaxFruitPerFrame = 2000;
 
+// A value put into a spec from outside it (a sweep point, docs/scene-spec.md "Sweeps"). `path`
+// is a dotted key path into the spec's YAML, map keys and list indices (`lights.0.intensity`);
+// the value replaces what the spec, or the spec it includes, has there, or adds the key. The
+// result is validated like any spec, with errors inside the value reported at `loc`.
+struct SpecOverride {
+    std::string path;
+    std::string value_yaml;
+    FileLoc loc;  // where the override is written
+};
+
 // Parses and validates a spec; throws Error with "file:line:col: ..." on bad input.
-SceneSpec LoadSceneSpec(const std::filesystem::path& path);
+SceneSpec LoadSceneSpec(const std::filesystem::path& path, const std::vector<SpecOverride>& overrides = {});
 // The same from text (tests, fuzzing); `name` stands for the file in messages and resolves
 // relative mesh paths against its folder.
-SceneSpec ParseSceneSpec(const std::string& yaml_text, const std::filesystem::path& name);
+SceneSpec ParseSceneSpec(const std::string& yaml_text, const std::filesystem::path& name,
+                         const std::vector<SpecOverride>& overrides = {});
 // The spec as it produced a dataset: its YAML with the seed and frame count in force.
 std::string ResolvedSpecYaml(const SceneSpec& spec);
 

@@ -3,7 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <set>
@@ -11,6 +13,7 @@
 
 #include "scene/color.h"
 #include "scene/spec/scene_spec.h"
+#include "scene/spec/sweep_spec.h"
 
 namespace berrysynth::scene {
 namespace {
@@ -52,9 +55,15 @@ public:
     explicit Reader(std::filesystem::path file) : file_(std::move(file)) {}
 
     FileLoc Loc(const YAML::Node& node) const {
+        for (const auto& [tree, loc] : overridden_) {
+            if (Within(node, tree)) return loc;
+        }
         const YAML::Mark m = node.Mark();
         return {file_.string(), m.line + 1, m.column + 1};
     }
+
+    // Nodes an override put into this file's tree report the override's location.
+    void Overridden(const YAML::Node& tree, const FileLoc& loc) { overridden_.emplace_back(tree, loc); }
 
     [[noreturn]] void Fail(const YAML::Node& node, const std::string& message) const {
         ThrowAt(Loc(node), message);
@@ -194,7 +203,23 @@ private:
         return s.str();
     }
 
+    static bool Within(const YAML::Node& node, const YAML::Node& tree) {
+        if (node.is(tree)) return true;
+        if (tree.IsSequence()) {
+            for (const auto& child : tree) {
+                if (Within(node, child)) return true;
+            }
+        }
+        if (tree.IsMap()) {
+            for (const auto& entry : tree) {
+                if (Within(node, entry.first) || Within(node, entry.second)) return true;
+            }
+        }
+        return false;
+    }
+
     std::filesystem::path file_;
+    std::vector<std::pair<YAML::Node, FileLoc>> overridden_;
 };
 
 // A key that must be present.
@@ -471,10 +496,60 @@ std::string ReadSpecText(const std::filesystem::path& path, const std::string& m
     return text.str();
 }
 
+// Puts one override into this file's tree: follows the keys and list indices of its path that
+// exist, adds the rest as maps, and replaces or adds the value at the end. What the override
+// adds is checked by the reading that follows, like anything written in the spec.
+void ApplyOverride(Reader& r, const YAML::Node& root, const SpecOverride& o) {
+    std::vector<std::string> keys;
+    std::stringstream path(o.path);
+    for (std::string key; std::getline(path, key, '.');) {
+        if (key.empty()) ThrowAt(o.loc, "override '" + o.path + "': empty key in the path; write keys joined by single dots, like lights.0.intensity");
+        keys.push_back(key);
+    }
+    if (keys.empty()) ThrowAt(o.loc, "override '': empty key path; write keys joined by single dots, like lights.0.intensity");
+    YAML::Node value = YAML::Load(o.value_yaml);
+    YAML::Node node;  // moved along with reset(): assigning a Node would overwrite what it refers to
+    node.reset(root);
+    std::string walked;
+    for (size_t i = 0; i < keys.size(); ++i) {
+        const std::string& key = keys[i];
+        const std::string where = walked.empty() ? "the spec" : walked;
+        const YAML::Node& here = node;  // const lookups never insert
+        if (here.IsSequence()) {
+            const bool index = std::all_of(key.begin(), key.end(), [](char c) { return c >= '0' && c <= '9'; });
+            if (!index || key.size() > 9 || std::stoul(key) >= here.size()) {
+                ThrowAt(o.loc, "override '" + o.path + "': " + where + " is a list of " + std::to_string(here.size()) +
+                                   "; '" + key + "' is not one of its indices (0 to " + std::to_string(static_cast<int64_t>(here.size()) - 1) + ")");
+            }
+            node.reset(here[std::stoul(key)]);
+        } else if (here.IsMap() && here[key]) {
+            node.reset(here[key]);
+        } else if (here.IsMap() || here.IsNull()) {
+            YAML::Node added = value;
+            for (size_t j = keys.size() - 1; j > i; --j) {
+                YAML::Node map(YAML::NodeType::Map);
+                map[keys[j]] = added;
+                added.reset(map);
+            }
+            node[key] = added;
+            for (const auto& entry : node) {
+                if (entry.first.Scalar() == key) r.Overridden(entry.first, o.loc);
+            }
+            r.Overridden(added, o.loc);
+            return;
+        } else {
+            ThrowAt(o.loc, "override '" + o.path + "': " + where + " is a single value, so '" + key + "' cannot be under it");
+        }
+        walked += (walked.empty() ? "" : ".") + key;
+    }
+    node = value;
+    r.Overridden(value, o.loc);
+}
+
 // `include: base.yaml` loads a complete base spec; each top-level section this file gives
 // replaces the base's section whole, the others are inherited (docs/scene-spec.md).
 SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
-                std::vector<std::filesystem::path>& include_stack) {
+                std::vector<std::filesystem::path>& include_stack, const std::vector<SpecOverride>& overrides) {
     Reader r(name);
     YAML::Node root;
     try {
@@ -483,6 +558,16 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
         ThrowAt({name.string(), e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg);
     }
     if (!root || root.IsNull()) ThrowAt({name.string(), 1, 1}, "the spec is empty; see docs/scene-spec.md");
+    // An override of a section that this file leaves to its include goes to the included spec.
+    std::vector<SpecOverride> inherited;
+    for (const SpecOverride& o : root.IsMap() ? overrides : std::vector<SpecOverride>{}) {
+        const YAML::Node& top = root;
+        if (top["include"] && !top[o.path.substr(0, o.path.find('.'))]) {
+            inherited.push_back(o);
+        } else {
+            ApplyOverride(r, root, o);
+        }
+    }
     r.ExpectMap(root, "the spec", {"include", "seed", "frames", "camera", "background", "ambient", "lights", "fruit", "sensor", "output"});
 
     SceneSpec spec;
@@ -497,7 +582,7 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
         }
         if (!std::filesystem::is_regular_file(path)) r.Fail(inc, "included spec '" + inc.Scalar() + "' not found (looked for " + path.string() + ")");
         include_stack.push_back(canonical);
-        spec = Parse(ReadSpecText(path, path.string() + ": cannot read the included spec"), path, include_stack);
+        spec = Parse(ReadSpecText(path, path.string() + ": cannot read the included spec"), path, include_stack, inherited);
         include_stack.pop_back();
         // A fresh node, never assigned from `root`: yaml-cpp's Node assignment aliases.
         YAML::Node merged = YAML::Load(spec.source_yaml);
@@ -568,9 +653,10 @@ bool OrientationRegion::Contains(double azimuth_deg, double elevation_deg) const
            elevation_deg >= elevation_min_deg && elevation_deg <= elevation_max_deg;
 }
 
-SceneSpec ParseSceneSpec(const std::string& yaml_text, const std::filesystem::path& name) {
+SceneSpec ParseSceneSpec(const std::string& yaml_text, const std::filesystem::path& name,
+                         const std::vector<SpecOverride>& overrides) {
     std::vector<std::filesystem::path> stack{std::filesystem::weakly_canonical(name)};
-    return Parse(yaml_text, name, stack);
+    return Parse(yaml_text, name, stack, overrides);
 }
 
 std::string ResolvedSpecYaml(const SceneSpec& spec) {
@@ -582,8 +668,81 @@ std::string ResolvedSpecYaml(const SceneSpec& spec) {
     return std::string("# Resolved by berrysynth from ") + spec.file.filename().string() + "\n" + out.c_str() + "\n";
 }
 
-SceneSpec LoadSceneSpec(const std::filesystem::path& path) {
-    return ParseSceneSpec(ReadSpecText(path, path.string() + ": cannot read the spec file (does it exist?)"), path);
+SceneSpec LoadSceneSpec(const std::filesystem::path& path, const std::vector<SpecOverride>& overrides) {
+    return ParseSceneSpec(ReadSpecText(path, path.string() + ": cannot read the spec file (does it exist?)"), path, overrides);
+}
+
+SweepSpec LoadSweepSpec(const std::filesystem::path& path) {
+    const std::string text = ReadSpecText(path, path.string() + ": cannot read the sweep file (does it exist?)");
+    Reader r(path);
+    YAML::Node root;
+    try {
+        root = YAML::Load(text);
+    } catch (const YAML::ParserException& e) {
+        ThrowAt({path.string(), e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg);
+    }
+    if (!root || root.IsNull()) ThrowAt({path.string(), 1, 1}, "the sweep file is empty; see docs/scene-spec.md, Sweeps");
+    r.ExpectMap(root, "the sweep", {"base", "grid", "points"});
+    SweepSpec sweep;
+    sweep.file = path;
+    const YAML::Node base = Required(r, root, "base", "the sweep");
+    sweep.base = path.parent_path() / r.String(base, "base");
+    if (!std::filesystem::is_regular_file(sweep.base)) r.Fail(base, "base spec '" + base.Scalar() + "' not found (looked for " + sweep.base.string() + ")");
+    const YAML::Node grid = root["grid"], points = root["points"];
+    if (static_cast<bool>(grid) == static_cast<bool>(points)) {
+        r.Fail(root, "the sweep needs one of grid (lists of values to combine) and points (a list of override sets)");
+    }
+    auto make_override = [&](const YAML::Node& key, const YAML::Node& value) {
+        YAML::Emitter text;
+        text << YAML::Flow << value;
+        return SpecOverride{r.String(key, "an override path"), text.c_str(), r.Loc(key)};
+    };
+    std::vector<std::vector<SpecOverride>> sets;
+    if (grid) {
+        if (!grid.IsMap() || grid.size() == 0) r.Fail(grid, "grid must map override paths to lists of values, like lights.0.intensity: [1, 2]");
+        sets.emplace_back();
+        for (const auto& entry : grid) {
+            const YAML::Node values = entry.second;
+            if (!values.IsSequence() || values.size() == 0) r.Fail(values, "grid: " + r.String(entry.first, "an override path") + " needs a non-empty list of values, like [1, 2]");
+            if (sets.size() * values.size() > kMaxSweepPoints) r.Fail(values, "the grid has more than " + std::to_string(kMaxSweepPoints) + " points; use fewer values");
+            std::vector<std::vector<SpecOverride>> longer;
+            for (const auto& set : sets) {
+                for (const auto& v : values) {
+                    longer.push_back(set);
+                    longer.back().push_back(make_override(entry.first, v));
+                }
+            }
+            sets = std::move(longer);
+        }
+    } else {
+        if (!points.IsSequence() || points.size() == 0) r.Fail(points, "points must be a non-empty list of override sets, like - {lights.0.intensity: 2}");
+        if (points.size() > kMaxSweepPoints) r.Fail(points, "more than " + std::to_string(kMaxSweepPoints) + " points; split the sweep");
+        for (const auto& p : points) {
+            if (!p.IsMap() || p.size() == 0) r.Fail(p, "a point must be a non-empty map of override paths to values, like {lights.0.intensity: 2}");
+            sets.emplace_back();
+            for (const auto& entry : p) sets.back().push_back(make_override(entry.first, entry.second));
+        }
+    }
+    std::map<std::string, size_t> names;
+    for (std::vector<SpecOverride>& set : sets) {
+        std::set<std::string> paths;
+        SweepPoint point;
+        for (const SpecOverride& o : set) {
+            if (!paths.insert(o.path).second) ThrowAt(o.loc, "override '" + o.path + "' appears twice in one point; keep one");
+            point.name += (point.name.empty() ? "" : ",") + o.path + "=" + o.value_yaml;
+        }
+        for (char& c : point.name) {
+            if (!std::isalnum(static_cast<unsigned char>(c)) && !std::strchr("._+-=,", c)) c = '_';
+        }
+        point.overrides = std::move(set);
+        const auto [it, fresh] = names.emplace(point.name, sweep.points.size());
+        if (!fresh) {
+            ThrowAt(point.overrides.front().loc, "points " + std::to_string(it->second) + " and " + std::to_string(sweep.points.size()) +
+                                                     " would both be written to '" + point.name + "'; make their values differ");
+        }
+        sweep.points.push_back(std::move(point));
+    }
+    return sweep;
 }
 
 }  // namespace berrysynth::scene
