@@ -209,7 +209,7 @@ AnnotationRecord AnnotationFromJson(const In& in) {
 Json Parse(const std::string& text, const std::string& source) {
     try {
         return Json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
         ThrowBadInput(source + ": not valid JSON: " + e.what());
     }
 }

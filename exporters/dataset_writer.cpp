@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include <sstream>
 
 #include "exporters/annotator.h"
+#include "exporters/bop_writer.h"
 #include "exporters/coco_json.h"
 #include "scene/error.h"
 
@@ -19,12 +21,12 @@ namespace fs = std::filesystem;
 namespace {
 
 // Everything berrysynth writes at the top of a dataset folder; --force deletes only these.
-const char* const kOwnEntries[] = {"rgb", "depth", "instances", "annotations.json", "scene.yaml", ".berrysynth"};
+const char* const kOwnEntries[] = {"rgb", "depth", "instances", "annotations.json", "scene.yaml", ".berrysynth", "bop"};
 
 std::string ManifestJson(const RunManifest& m) {
     return nlohmann::ordered_json{{"spec_sha256", m.spec_sha256}, {"seed", m.seed},
                                   {"first_frame", m.first_frame}, {"frame_count", m.frame_count},
-                                  {"date_created", m.date_created}}
+                                  {"date_created", m.date_created}, {"bop", m.bop}}
         .dump(1);
 }
 
@@ -86,8 +88,8 @@ DatasetWriter::DatasetWriter(fs::path dir, OutputMode mode, const RunManifest& m
         const auto old = nlohmann::json::parse(ReadFile(journal / "run.json"), nullptr, false);
         if (old.is_discarded() || old.value("spec_sha256", "") != manifest_.spec_sha256 ||
             old.value("seed", uint64_t{0}) != manifest_.seed || old.value("first_frame", int64_t{-1}) != manifest_.first_frame ||
-            old.value("frame_count", int64_t{-1}) != manifest_.frame_count) {
-            ThrowBadInput(dir_.string() + ": was started with a different spec, seed or frame range; resume with the same arguments, or use --force to start over");
+            old.value("frame_count", int64_t{-1}) != manifest_.frame_count || old.value("bop", false) != manifest_.bop) {
+            ThrowBadInput(dir_.string() + ": was started with a different spec, seed, frame range or --format; resume with the same arguments, or use --force to start over");
         }
         manifest_.date_created = old.value("date_created", manifest_.date_created);
         for (const auto& entry : fs::directory_iterator(journal / "frames")) {
@@ -117,16 +119,28 @@ DatasetWriter::DatasetWriter(fs::path dir, OutputMode mode, const RunManifest& m
         WriteFileAtomically(dir_ / "scene.yaml", resolved_spec_yaml);
         WriteFileAtomically(journal / "run.json", ManifestJson(manifest_));
     }
+    if (manifest_.bop) bop_ = std::make_unique<BopWriter>(dir_, mode == OutputMode::kResume);
 }
+
+DatasetWriter::~DatasetWriter() = default;
 
 bool DatasetWriter::HasFrame(int64_t frame_index) const {
     std::lock_guard lock(mutex_);
     return done_.count(frame_index) > 0;
 }
 
-void DatasetWriter::WriteFrame(const scene::FrameDescription& frame, const renderer::RenderedFrame& rendered) {
+renderer::StageTimes DatasetWriter::WriteFrame(const scene::FrameDescription& frame, const renderer::RenderedFrame& rendered) {
+    renderer::StageTimes t;
+    auto clock = std::chrono::steady_clock::now();
+    // Adds the milliseconds since the last lap to `ms`.
+    const auto lap = [&](double& ms) {
+        const auto now = std::chrono::steady_clock::now();
+        ms += std::chrono::duration<double, std::milli>(now - clock).count();
+        clock = now;
+    };
     const cv::Mat depth_units = QuantiseDepth(rendered.depth_m, kDepthUnitM);
     FrameRecord record = Annotate(frame, rendered, depth_units);
+    lap(t.annotate_ms);
     const std::string ext = image_format_ == "jpg" ? ".jpg" : ".png";
     const std::string stem = FrameStem(frame.frame_index);
     record.image.file_name = "rgb/" + stem + ext;
@@ -137,12 +151,17 @@ void DatasetWriter::WriteFrame(const scene::FrameDescription& frame, const rende
     for (const auto& [image, name] : images) {
         const fs::path path = dir_ / name;
         const std::vector<uchar> bytes = Encode(*image, name.ends_with(".jpg") ? ".jpg" : ".png", jpeg_quality_, path);
+        lap(t.encode_ms);
         WriteFileAtomically(path, std::string(bytes.begin(), bytes.end()));
+        lap(t.write_ms);
     }
+    if (bop_) bop_->WriteFrame(frame, rendered, record, depth_units);
     // The record is the commit point: a frame without one is rendered again on --resume.
     WriteFileAtomically(dir_ / ".berrysynth" / "frames" / (stem + ".json"), FrameRecordToJson(record));
+    lap(t.write_ms);
     std::lock_guard lock(mutex_);
     done_.insert(frame.frame_index);
+    return t;
 }
 
 void DatasetWriter::Finish() {
@@ -155,6 +174,7 @@ void DatasetWriter::Finish() {
         const fs::path record = dir_ / ".berrysynth" / "frames" / (FrameStem(i) + ".json");
         d.frames.push_back(FrameRecordFromJson(ReadFile(record), record.string()));
     }
+    if (bop_) bop_->Finish(manifest_.first_frame, manifest_.frame_count);
     WriteFileAtomically(dir_ / "annotations.json", DatasetToJson(d));
 }
 

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <string>
@@ -28,7 +29,10 @@ struct RunManifest {
     int64_t first_frame = 0;
     int64_t frame_count = 0;
     std::string date_created;
+    bool bop = false;  // also write the BOP export (bop_writer.h)
 };
+
+class BopWriter;
 
 class DatasetWriter {
 public:
@@ -36,11 +40,13 @@ public:
     // files it may not touch, or (I/O) when it cannot be created.
     DatasetWriter(std::filesystem::path dir, OutputMode mode, const RunManifest& manifest,
                   const std::string& resolved_spec_yaml, std::string image_format, int jpeg_quality);
+    ~DatasetWriter();
 
     // Frames already committed by an earlier, interrupted run.
     bool HasFrame(int64_t frame_index) const;
-    // Encodes and writes one frame. Thread-safe for distinct frames.
-    void WriteFrame(const scene::FrameDescription& frame, const renderer::RenderedFrame& rendered);
+    // Encodes and writes one frame; returns the time spent annotating, encoding and writing.
+    // Thread-safe for distinct frames.
+    renderer::StageTimes WriteFrame(const scene::FrameDescription& frame, const renderer::RenderedFrame& rendered);
     // Joins the committed frames into annotations.json. Every frame of the run must be there.
     void Finish();
 
@@ -53,6 +59,7 @@ private:
     int jpeg_quality_;
     std::set<int64_t> done_;
     mutable std::mutex mutex_;
+    std::unique_ptr<BopWriter> bop_;  // null unless manifest.bop
 };
 
 // Writes `bytes` to `path` through a temporary file and a rename; throws Error (I/O) naming

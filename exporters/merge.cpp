@@ -21,6 +21,9 @@ void MergeDatasets(const std::vector<fs::path>& shards, const fs::path& out) {
         if (!fs::is_regular_file(shard / "annotations.json")) {
             ThrowBadInput(shard.string() + ": no annotations.json: the shard is unfinished; complete it with render --resume first");
         }
+        if (fs::exists(shard / "bop")) {
+            ThrowBadInput(shard.string() + ": has a BOP export, which merge does not join (its object ids and scene folders span the whole run); render the run in one folder with --format coco,bop, or merge shards rendered with --format coco");
+        }
         Dataset d = ReadDataset(shard);
         if (&shard == &shards.front()) {
             merged.info = d.info;

@@ -8,6 +8,7 @@
 #include <exception>
 #include <thread>
 
+#include "exporters/bop_writer.h"
 #include "exporters/progress.h"
 #include "renderer/renderer.h"
 #include "scene/asset_library.h"
@@ -25,10 +26,15 @@ std::string DateCreated() {
     return buf;
 }
 
+double Seconds(std::chrono::steady_clock::time_point since) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
 // A bounded hand-off from the rendering thread to the writing threads.
 class WriteQueue {
 public:
-    WriteQueue(DatasetWriter& writer, int threads, size_t capacity) : writer_(writer), capacity_(capacity) {
+    WriteQueue(DatasetWriter& writer, int threads, size_t capacity, std::vector<renderer::StageTimes>* times)
+        : writer_(writer), capacity_(capacity), times_(times) {
         for (int i = 0; i < threads; ++i) pool_.emplace_back([this] { Work(); });
     }
     ~WriteQueue() { Close(); }
@@ -71,7 +77,13 @@ private:
                 not_full_.notify_one();
             }
             try {
-                writer_.WriteFrame(item.first, item.second);
+                const renderer::StageTimes w = writer_.WriteFrame(item.first, item.second);
+                if (times_) {
+                    renderer::StageTimes t = item.second.times;
+                    t.annotate_ms = w.annotate_ms, t.encode_ms = w.encode_ms, t.write_ms = w.write_ms;
+                    std::lock_guard lock(mutex_);
+                    times_->push_back(t);
+                }
             } catch (...) {
                 std::lock_guard lock(mutex_);
                 if (!error_) error_ = std::current_exception();
@@ -83,6 +95,7 @@ private:
 
     DatasetWriter& writer_;
     size_t capacity_;
+    std::vector<renderer::StageTimes>* times_;
     std::deque<std::pair<scene::FrameDescription, renderer::RenderedFrame>> queue_;
     std::mutex mutex_;
     std::condition_variable not_empty_, not_full_;
@@ -93,7 +106,8 @@ private:
 
 }  // namespace
 
-void RunRender(const RenderOptions& options) {
+RenderSummary RunRender(const RenderOptions& options) {
+    const auto setup_start = std::chrono::steady_clock::now();
     // Everything that can be wrong with the input is found here, before the output exists.
     scene::SceneSpec spec = scene::LoadSceneSpec(options.spec, options.overrides);
     if (options.frames) spec.frames = *options.frames;
@@ -111,12 +125,22 @@ void RunRender(const RenderOptions& options) {
     const int64_t first = options.only_frame ? *options.only_frame : spec.frames * options.shard_index / options.shard_count;
     const int64_t end = options.only_frame ? first + 1 : spec.frames * (options.shard_index + 1) / options.shard_count;
     const std::string resolved = scene::ResolvedSpecYaml(spec);
-    RunManifest manifest{Sha256Hex(resolved), spec.seed, first, end - first, DateCreated()};
+    if (options.bop) CheckBopCamera(spec.camera.intrinsics);
+    // What only sampling finds (fruit that cannot be placed, exclude regions that leave nothing)
+    // shows in the first frame; drawn before the writer exists, it leaves nothing in -o.
+    if (first < end) {
+        scene::GenerateVariants(spec, assets, options.threads);
+        scene::SampleFrame(spec, assets, first);
+    }
+    RunManifest manifest{Sha256Hex(resolved), spec.seed, first, end - first, DateCreated(), options.bop};
+    RenderSummary summary;
     DatasetWriter writer(options.out, options.mode, manifest, resolved, spec.output.image_format,
                          spec.output.jpeg_quality);
     {
+        summary.setup_s = Seconds(setup_start);
+        const auto frames_start = std::chrono::steady_clock::now();
         const int writers = std::max(1, options.threads - 1);
-        WriteQueue queue(writer, writers, static_cast<size_t>(writers) + 1);
+        WriteQueue queue(writer, writers, static_cast<size_t>(writers) + 1, options.stage_times);
         Progress own(end - first, Progress::StyleFor(options.quiet));
         Progress& progress = options.progress ? *options.progress : own;
         for (int64_t i = first; i < end && !queue.Failed(); ++i) {
@@ -124,15 +148,22 @@ void RunRender(const RenderOptions& options) {
                 progress.Skip(1);
                 continue;
             }
+            const auto sample_start = std::chrono::steady_clock::now();
             scene::FrameDescription frame = scene::SampleFrame(spec, assets, i);
+            const auto sample_end = std::chrono::steady_clock::now();
             renderer::RenderedFrame buffers = renderer.Render(frame);
+            buffers.times.sample_ms = std::chrono::duration<double, std::milli>(sample_end - sample_start).count();
+            for (const scene::Instance& inst : frame.instances) buffers.times.triangles += static_cast<int64_t>(inst.asset->mesh.TriangleCount());
             queue.Push(std::move(frame), std::move(buffers));
             progress.Advance();
+            ++summary.frames_rendered;
         }
         queue.Close();
+        summary.frames_s = Seconds(frames_start);
         if (!options.progress) own.Finish();
     }
     writer.Finish();
+    return summary;
 }
 
 }  // namespace berrysynth::exporters

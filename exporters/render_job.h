@@ -23,13 +23,22 @@ struct RenderOptions {
     int shard_count = 1;                // blocks of frames (--shard K/N); ids stay global
     int threads = 2;
     OutputMode mode = OutputMode::kNew;
+    // --format: the COCO files are always written (they are the journal); `bop` adds OUT/bop/.
+    bool bop = false;
     bool quiet = false;
     std::vector<scene::SpecOverride> overrides;  // put into the spec as it loads (a sweep point)
     Progress* progress = nullptr;  // report frames here (a sweep's total); null: a bar of its own
+    std::vector<renderer::StageTimes>* stage_times = nullptr;  // gets each frame's (bench)
+};
+
+struct RenderSummary {
+    double setup_s = 0;   // spec, meshes, variants, the GL context: before the first frame
+    double frames_s = 0;  // from the first frame sampled to the last frame committed
+    int64_t frames_rendered = 0;
 };
 
 // Throws Error on bad input (before anything is written) or on I/O failure (finished frames
 // stay committed for --resume).
-void RunRender(const RenderOptions& options);
+RenderSummary RunRender(const RenderOptions& options);
 
 }  // namespace berrysynth::exporters

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <thread>
@@ -39,7 +40,7 @@ public:
 
     void Run() {
         const ImageRecord& im = frame_.image;
-        if (im.id != im.frame_index + 1) Report(im.file_name, im.id, "image id: expected frame_index + 1 = " + std::to_string(im.frame_index + 1) + ", found " + std::to_string(im.id));
+        if (im.id != im.frame_index + 1) Report(im.file_name, im.id, "image id", "frame_index + 1 = " + std::to_string(im.frame_index + 1), std::to_string(im.id));
         const cv::Mat rgb = Load(im.file_name, CV_8UC3);
         const cv::Mat depth = Load(im.depth_file_name, CV_16UC1);
         const cv::Mat ids = Load(im.instances_file_name, CV_16UC1);
@@ -49,7 +50,10 @@ public:
     }
 
 private:
-    void Report(const std::string& file, long long id, const std::string& what) { out_.push_back({file, id, what}); }
+    void Report(const std::string& file, long long id, const std::string& what, const std::string& expected = "",
+                const std::string& found = "") {
+        out_.push_back({file, id, what, expected, found});
+    }
 
     cv::Mat Load(const std::string& name, int type) {
         const fs::path path = dir_ / name;
@@ -63,11 +67,11 @@ private:
             return {};
         }
         if (m.type() != type) {
-            Report(name, frame_.image.id, "pixel type: expected " + cv::typeToString(type) + ", found " + cv::typeToString(m.type()) + " (wrong bit depth or channel count)");
+            Report(name, frame_.image.id, "pixel type", cv::typeToString(type), cv::typeToString(m.type()) + " (wrong bit depth or channel count)");
             return {};
         }
         if (m.cols != frame_.image.width || m.rows != frame_.image.height) {
-            Report(name, frame_.image.id, "size: expected " + std::to_string(frame_.image.width) + "x" + std::to_string(frame_.image.height) + ", found " + std::to_string(m.cols) + "x" + std::to_string(m.rows));
+            Report(name, frame_.image.id, "size", std::to_string(frame_.image.width) + "x" + std::to_string(frame_.image.height), std::to_string(m.cols) + "x" + std::to_string(m.rows));
             return {};
         }
         return m;
@@ -78,34 +82,34 @@ private:
         std::ostringstream e, f;
         e << expected.transpose().format(Eigen::IOFormat(8, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]"));
         f << found.transpose().format(Eigen::IOFormat(8, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]"));
-        Report("annotations.json", id, what + ": expected " + e.str() + ", found " + f.str());
+        Report("annotations.json", id, what, e.str(), f.str());
     }
 
     void CheckAnnotation(const AnnotationRecord& a, const cv::Mat& ids, const cv::Mat& depth) {
         const ImageRecord& im = frame_.image;
         const std::string file = "annotations.json";
         if (a.id < 1) Report(file, a.id, "id must be >= 1 (pycocotools never matches id 0)");
-        if (a.category_id != 1) Report(file, a.id, "category_id: expected 1 (strawberry), found " + std::to_string(a.category_id));
+        if (a.category_id != 1) Report(file, a.id, "category_id", "1 (strawberry)", std::to_string(a.category_id));
         if (a.segmentation.height != im.height || a.segmentation.width != im.width) {
-            Report(file, a.id, "segmentation size: expected [" + std::to_string(im.height) + ", " + std::to_string(im.width) + "], found [" + std::to_string(a.segmentation.height) + ", " + std::to_string(a.segmentation.width) + "]");
+            Report(file, a.id, "segmentation size", "[" + std::to_string(im.height) + ", " + std::to_string(im.width) + "]", "[" + std::to_string(a.segmentation.height) + ", " + std::to_string(a.segmentation.width) + "]");
             return;
         }
         const Rle truth = EncodeLabel(ids, static_cast<uint16_t>(a.instance_id));
         if (truth.counts != a.segmentation.counts) {
             const cv::Mat diff = Decode(truth) != Decode(a.segmentation);
-            Report(file, a.id, "mask differs from " + im.instances_file_name + " == " + std::to_string(a.instance_id) + " on " + std::to_string(cv::countNonZero(diff)) + " pixels");
+            Report(file, a.id, "segmentation", im.instances_file_name + " == " + std::to_string(a.instance_id), "a mask that differs on " + std::to_string(cv::countNonZero(diff)) + " pixels");
         }
         const int64_t area = a.segmentation.Area();
-        if (a.area != area) Report(file, a.id, "area: expected " + std::to_string(area) + " (mask pixel count), found " + std::to_string(a.area));
+        if (a.area != area) Report(file, a.id, "area", std::to_string(area) + " (mask pixel count)", std::to_string(a.area));
         const auto box = a.segmentation.Bbox();
         const std::array<int, 4> bbox = box ? std::array<int, 4>{box->x, box->y, box->width, box->height} : std::array<int, 4>{};
-        if (a.bbox != bbox) Report(file, a.id, "bbox: expected " + Str(bbox) + ", found " + Str(a.bbox));
+        if (a.bbox != bbox) Report(file, a.id, "bbox", Str(bbox), Str(a.bbox));
         const cv::Rect amodal(a.bbox_amodal[0], a.bbox_amodal[1], a.bbox_amodal[2], a.bbox_amodal[3]);
         const cv::Rect visible(bbox[0], bbox[1], bbox[2], bbox[3]);
         if ((amodal & visible) != visible || (amodal & cv::Rect(0, 0, im.width, im.height)) != amodal) {
-            Report(file, a.id, "bbox_amodal " + Str(a.bbox_amodal) + " must contain bbox " + Str(bbox) + " and lie inside the image");
+            Report(file, a.id, "bbox_amodal", "a box containing bbox " + Str(bbox) + " inside the image", Str(a.bbox_amodal));
         }
-        if (!(a.visib_fract >= 0 && a.visib_fract <= 1)) Report(file, a.id, "visib_fract must lie in [0, 1], found " + std::to_string(a.visib_fract));
+        if (!(a.visib_fract >= 0 && a.visib_fract <= 1)) Report(file, a.id, "visib_fract", "a number in [0, 1]", std::to_string(a.visib_fract));
         if (!a.fruit) {
             Report(file, a.id, "a strawberry annotation needs stem_to_tip and the other fruit keys");
             return;
@@ -130,7 +134,7 @@ private:
                 const std::string name = k == 0 ? "stem" : "tip";
                 Near(a.id, name + " keypoint (u, v)", Eigen::Vector2d(expected[k].u, expected[k].v), Eigen::Vector2d(found.u, found.v), 1e-6);
                 if (expected[k].visibility != found.visibility) {
-                    Report(file, a.id, name + " keypoint visibility: expected " + std::to_string(expected[k].visibility) + ", found " + std::to_string(found.visibility));
+                    Report(file, a.id, name + " keypoint visibility", std::to_string(expected[k].visibility), std::to_string(found.visibility));
                 }
             }
             // Modelled stereo depth has flying pixels and noise by design: only ideal depth must
@@ -168,7 +172,24 @@ private:
 }  // namespace
 
 std::string Problem::ToString() const {
-    return file + (id != 0 ? ": id " + std::to_string(id) : "") + ": " + what;
+    return file + (id != 0 ? ": id " + std::to_string(id) : "") + ": " + what +
+           (expected.empty() && found.empty() ? "" : ": expected " + expected + ", found " + found);
+}
+
+std::string ValidationReportToJson(const ValidationReport& report) {
+    using Json = nlohmann::ordered_json;
+    const auto text_or_null = [](const std::string& s) { return s.empty() ? Json(nullptr) : Json(s); };
+    Json problems = Json::array();
+    for (const Problem& p : report.problems) {
+        problems.push_back({{"file", p.file},
+                            {"id", p.id != 0 ? Json(p.id) : Json(nullptr)},
+                            {"what", p.what},
+                            {"expected", text_or_null(p.expected)},
+                            {"found", text_or_null(p.found)}});
+    }
+    return Json{{"images", report.images}, {"annotations", report.annotations}, {"problems", problems},
+                {"ok", report.problems.empty()}}
+        .dump(1);
 }
 
 ValidationReport ValidateDataset(const fs::path& dir, int threads) {

@@ -10,7 +10,10 @@ namespace berrysynth::exporters {
 struct Problem {
     std::string file;  // the file the problem is in, relative to the dataset folder
     long long id = 0;  // the annotation (or image) id, 0 when the problem is file-wide
-    std::string what;  // what is wrong: "bbox: expected [1, 2, 3, 4], found [1, 2, 3, 5]"
+    std::string what;      // what is wrong: "bbox", or a sentence when nothing is compared
+    std::string expected;  // "[1, 2, 3, 4]"; empty when `what` says it all
+    std::string found;     // "[1, 2, 3, 5]"
+    // "annotations.json: id 3: bbox: expected [1, 2, 3, 4], found [1, 2, 3, 5]"
     std::string ToString() const;
 };
 
@@ -21,5 +24,8 @@ struct ValidationReport {
 };
 
 ValidationReport ValidateDataset(const std::filesystem::path& dir, int threads);
+// {"images", "annotations", "problems": [{"file", "id", "what", "expected", "found"}], "ok"};
+// id, expected and found are null where ToString() leaves them out.
+std::string ValidationReportToJson(const ValidationReport& report);
 
 }  // namespace berrysynth::exporters

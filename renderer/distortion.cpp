@@ -235,6 +235,7 @@ std::vector<Silhouette> DistortionResampler::FruitSilhouettes(
             cv::Mat ids, depth;
             caster.Cast(alone, ids, depth);
             int bx0 = distorted_.width, by0 = distorted_.height, bx1 = -1, by1 = -1;
+            cv::Mat full = cv::Mat::zeros(distorted_.height, distorted_.width, CV_8U);
             for (int v = 0; v < distorted_.height; ++v) {
                 const int* n = nearest_.ptr<int>(v);
                 for (int u = 0; u < distorted_.width; ++u) {
@@ -243,11 +244,15 @@ std::vector<Silhouette> DistortionResampler::FruitSilhouettes(
                     if (px < 0 || py < 0 || px >= crop.width || py >= crop.height) continue;
                     if (ids.at<uint16_t>(py, px) == 0) continue;
                     ++s.pixel_count;
+                    full.at<uint8_t>(v, u) = 1;
                     bx0 = std::min(bx0, u), bx1 = std::max(bx1, u);
                     by0 = std::min(by0, v), by1 = std::max(by1, v);
                 }
             }
-            if (s.pixel_count > 0) s.bbox = cv::Rect(bx0, by0, bx1 - bx0 + 1, by1 - by0 + 1);
+            if (s.pixel_count > 0) {
+                s.bbox = cv::Rect(bx0, by0, bx1 - bx0 + 1, by1 - by0 + 1);
+                s.mask = full(s.bbox).clone();
+            }
         }
         out.push_back(s);
     }

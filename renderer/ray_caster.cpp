@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 #include <mutex>
 #include <string>
@@ -46,6 +47,7 @@ struct RayCaster::Impl {
     RTCDevice device = nullptr;
     AssetCache<RTCScene> blas{[](RTCScene& s) { rtcReleaseScene(s); }};  // bottom level, by asset id
     RTCScene top = nullptr;
+    double last_build_ms = 0;
 
     void Check(const char* what) {
         if (!last_error.empty()) {
@@ -89,8 +91,11 @@ RayCaster::~RayCaster() {
     if (impl_->top) rtcReleaseScene(impl_->top);
 }
 
+double RayCaster::last_build_ms() const { return impl_->last_build_ms; }
+
 void RayCaster::Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m) {
     Impl& r = *impl_;
+    const auto build_start = std::chrono::steady_clock::now();
     r.blas.EndFrame();  // releases the BVHs that the previous frame did not use
     if (r.top) rtcReleaseScene(r.top);
     r.top = rtcNewScene(r.device);
@@ -107,6 +112,7 @@ void RayCaster::Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids
     }
     rtcCommitScene(r.top);
     r.Check("building the scene's top-level BVH");
+    r.last_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - build_start).count();
 
     const scene::CameraIntrinsics& k = frame.camera;
     instance_ids.create(k.height, k.width, CV_16U);
@@ -181,6 +187,7 @@ std::vector<Silhouette> RayCaster::FruitSilhouettes(const scene::FrameDescriptio
         const Eigen::Vector3f origin = object_from_camera.translation().cast<float>();
         const Eigen::Matrix3f rotation = object_from_camera.linear().cast<float>();
         int bx0 = k.width, by0 = k.height, bx1 = -1, by1 = -1;
+        cv::Mat region = cv::Mat::zeros(std::max(0, y1 - y0 + 1), std::max(0, x1 - x0 + 1), CV_8U);
         for (int y = y0; y <= y1; ++y) {
             for (int x = x0; x <= x1; ++x) {
                 const Eigen::Vector3f d = rotation * Eigen::Vector3f(static_cast<float>((x - k.cx) / k.fx), static_cast<float>((y - k.cy) / k.fy), 1.0f);
@@ -193,10 +200,14 @@ std::vector<Silhouette> RayCaster::FruitSilhouettes(const scene::FrameDescriptio
                 rtcOccluded1(object_scene, &context, &ray);
                 if (ray.tfar >= 0) continue;  // Embree sets tfar = -inf on a hit
                 ++s.pixel_count;
+                region.at<uint8_t>(y - y0, x - x0) = 1;
                 bx0 = std::min(bx0, x), by0 = std::min(by0, y), bx1 = std::max(bx1, x), by1 = std::max(by1, y);
             }
         }
-        if (s.pixel_count > 0) s.bbox = cv::Rect(bx0, by0, bx1 - bx0 + 1, by1 - by0 + 1);
+        if (s.pixel_count > 0) {
+            s.bbox = cv::Rect(bx0, by0, bx1 - bx0 + 1, by1 - by0 + 1);
+            s.mask = region(s.bbox - cv::Point(x0, y0)).clone();
+        }
         out.push_back(s);
     }
     r.Check("casting silhouettes");

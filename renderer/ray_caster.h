@@ -23,6 +23,8 @@ public:
     void Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m);
     // The unoccluded silhouette of each fruit instance of the last Cast() frame, in order.
     std::vector<Silhouette> FruitSilhouettes(const scene::FrameDescription& frame);
+    // Milliseconds the last Cast() spent building BVHs (new assets' and the top level).
+    double last_build_ms() const;
 
 private:
     struct Impl;

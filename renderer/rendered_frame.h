@@ -7,11 +7,27 @@
 
 namespace berrysynth::renderer {
 
-// An instance's unoccluded silhouette inside the image (for bbox_amodal and visib_fract).
+// An instance's unoccluded silhouette inside the image (for bbox_amodal, visib_fract and the
+// BOP export's amodal masks).
 struct Silhouette {
     uint16_t instance_id = 0;
     int64_t pixel_count = 0;
     cv::Rect bbox;  // empty when the silhouette misses the image
+    cv::Mat mask;   // CV_8U of bbox's size: 1 where the fruit alone covers the pixel
+};
+
+// Wall-clock milliseconds of one frame's stages, for `berrysynth bench`.
+struct StageTimes {
+    double sample_ms = 0;       // scene::SampleFrame, procedural mesh generation included
+    double bvh_ms = 0;          // Embree: new bottom-level BVHs and the frame's top level
+    double raster_ms = 0;       // OSMesa colour and depth, mesh uploads included
+    double ray_cast_ms = 0;     // primary rays: instance ids and depth
+    double silhouettes_ms = 0;  // per-fruit unoccluded silhouettes
+    double sensor_ms = 0;       // the stereo depth model
+    double annotate_ms = 0;     // masks, RLE, labels
+    double encode_ms = 0;       // PNG / JPEG encoding
+    double write_ms = 0;        // files and the frame's journal record
+    int64_t triangles = 0;      // drawn: the triangles of all the frame's instances
 };
 
 struct RenderedFrame {
@@ -20,6 +36,7 @@ struct RenderedFrame {
     cv::Mat instance_ids;   // CV_16U, from the ray cast; 0 = nothing
     cv::Mat raster_depth_m; // CV_32F, z from the raster pass (the RGB's own depth); 0 = nothing
     std::vector<Silhouette> silhouettes;  // one per fruit instance, in instance order
+    StageTimes times;
 };
 
 }  // namespace berrysynth::renderer

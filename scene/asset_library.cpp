@@ -9,7 +9,9 @@
 namespace berrysynth::scene {
 namespace {
 
-constexpr size_t kProceduralCacheSize = 64;
+// Coarse enough to stay small (a plant fills ~40k cells), fine enough that a berry can sit
+// in the gaps between leaves.
+constexpr float kOccupancyCell_m = 0.005f;
 
 Mesh GroundQuad(const BackgroundSpec& bg) {
     const float h = static_cast<float>(bg.ground_size_m / 2);
@@ -45,7 +47,34 @@ uint64_t HashParams(const StrawberryParams& p) {
     return h;
 }
 
+uint64_t HashParams(const PlantParams& p) {
+    const double fields[] = {static_cast<double>(p.leaf_count), p.leaf.leaflet_length_m, p.lod};
+    uint64_t h = SplitMix64(p.seed ^ 0x706c616e74ull);  // "plant": never equal to a berry's hash
+    for (double f : fields) {
+        uint64_t bits;
+        std::memcpy(&bits, &f, sizeof bits);
+        h = SplitMix64(h ^ bits);
+    }
+    return h;
+}
+
 }  // namespace
+
+template <typename T>
+std::optional<T> AssetLibrary::Cache<T>::Find(uint64_t hash) {
+    for (auto it = entries.begin(); it != entries.end(); ++it) {
+        if (it->first != hash) continue;
+        entries.splice(entries.begin(), entries, it);
+        return it->second;
+    }
+    return std::nullopt;
+}
+
+template <typename T>
+void AssetLibrary::Cache<T>::Add(uint64_t hash, T value) {
+    entries.emplace_front(hash, std::move(value));
+    if (entries.size() > capacity) entries.pop_back();
+}
 
 uint32_t NextAssetId() {
     static std::atomic<uint32_t> next{1};
@@ -79,6 +108,10 @@ Asset MakeFruitAsset(Mesh mesh, const Eigen::Vector3f& stem, const Eigen::Vector
 }
 
 AssetLibrary::AssetLibrary(const SceneSpec& spec) {
+    // Room for every variant plus the unique instances of a few frames.
+    berries_.capacity = plants_.capacity = 64;
+    for (const FruitSpec& f : spec.fruit) berries_.capacity += f.procedural ? f.procedural->variants : 0;
+    for (const FoliageSpec& f : spec.foliage) plants_.capacity += f.variants;
     // One load per distinct (file, scale, axis): demo specs repeat a mesh many times.
     std::map<std::string, std::shared_ptr<const Asset>> loaded;
     for (const FruitSpec& f : spec.fruit) {
@@ -91,7 +124,7 @@ AssetLibrary::AssetLibrary(const SceneSpec& spec) {
                       f.stem.z(), f.tip.x(), f.tip.y(), f.tip.z());
         auto& slot = loaded[f.mesh.string() + key];
         if (!slot) {
-            Mesh mesh = LoadMesh(f.mesh, f.loc);
+            Mesh mesh = LoadMesh(f.mesh, f.mesh_loc);
             const float s = static_cast<float>(f.scale);
             for (Eigen::Vector3f& p : mesh.positions) p *= s;
             slot = std::make_shared<const Asset>(MakeFruitAsset(std::move(mesh), f.stem.cast<float>() * s, f.tip.cast<float>() * s, f.mesh_as_written));
@@ -111,11 +144,7 @@ ProceduralFruit AssetLibrary::Procedural(const StrawberryParams& params) const {
     const uint64_t hash = HashParams(params);
     {
         std::lock_guard lock(mutex_);
-        for (auto it = cache_.begin(); it != cache_.end(); ++it) {
-            if (it->first != hash) continue;
-            cache_.splice(cache_.begin(), cache_, it);
-            return it->second;
-        }
+        if (auto hit = berries_.Find(hash)) return *hit;
     }
     Strawberry berry = GenerateStrawberry(params);
     char name[64];
@@ -141,8 +170,27 @@ ProceduralFruit AssetLibrary::Procedural(const StrawberryParams& params) const {
         out.peduncle = std::make_shared<const Asset>(std::move(stalk));
     }
     std::lock_guard lock(mutex_);
-    cache_.emplace_front(hash, out);
-    if (cache_.size() > kProceduralCacheSize) cache_.pop_back();
+    berries_.Add(hash, out);
+    return out;
+}
+
+PlantAsset AssetLibrary::Plant(const PlantParams& params) const {
+    const uint64_t hash = HashParams(params);
+    {
+        std::lock_guard lock(mutex_);
+        if (auto hit = plants_.Find(hash)) return *hit;
+    }
+    Asset leaves;
+    leaves.id = NextAssetId();
+    char name[64];
+    std::snprintf(name, sizeof name, "plant:%016llx", static_cast<unsigned long long>(hash));
+    leaves.name = name;
+    scene::Plant plant = GeneratePlant(params);
+    leaves.mesh = std::move(plant.leaves);
+    PlantAsset out{nullptr, std::make_shared<const OccupancyGrid>(leaves.mesh, kOccupancyCell_m), std::move(plant.truss_points)};
+    out.leaves = std::make_shared<const Asset>(std::move(leaves));
+    std::lock_guard lock(mutex_);
+    plants_.Add(hash, out);
     return out;
 }
 

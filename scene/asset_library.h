@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "scene/mesh.h"
+#include "scene/occupancy_grid.h"
+#include "scene/procedural/foliage.h"
 #include "scene/procedural/strawberry.h"
 #include "scene/spec/scene_spec.h"
 
@@ -45,6 +47,13 @@ struct ProceduralFruit {
     std::shared_ptr<const Asset> peduncle;  // null when the berry has none
 };
 
+// A procedural plant: its leaves (one instance, category leaf) and the space they fill.
+struct PlantAsset {
+    std::shared_ptr<const Asset> leaves;
+    std::shared_ptr<const OccupancyGrid> occupied;  // plant frame
+    std::vector<Eigen::Vector3f> truss_points;      // plant frame: where fruit stalks hang from
+};
+
 uint32_t NextAssetId();
 
 // The fruit model frame of a mesh: origin at the bbox centre of the mesh turned so that
@@ -61,13 +70,25 @@ public:
     std::shared_ptr<const Asset> MeshFruit(size_t group) const { return mesh_fruit_[group]; }
     // Generates (or finds in a small cache) the berry with these parameters. Thread-safe.
     ProceduralFruit Procedural(const StrawberryParams& params) const;
+    // The same for a plant.
+    PlantAsset Plant(const PlantParams& params) const;
     std::shared_ptr<const Asset> Ground() const { return ground_; }
 
 private:
+    // Most recently used first; sized so that a run's variants stay resident.
+    template <typename T>
+    struct Cache {
+        size_t capacity;
+        std::list<std::pair<uint64_t, T>> entries;
+        std::optional<T> Find(uint64_t hash);
+        void Add(uint64_t hash, T value);
+    };
+
     std::vector<std::shared_ptr<const Asset>> mesh_fruit_;
     std::shared_ptr<const Asset> ground_;
     mutable std::mutex mutex_;
-    mutable std::list<std::pair<uint64_t, ProceduralFruit>> cache_;  // most recent first
+    mutable Cache<ProceduralFruit> berries_;
+    mutable Cache<PlantAsset> plants_;
 };
 
 }  // namespace berrysynth::scene

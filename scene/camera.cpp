@@ -85,4 +85,9 @@ double CameraIntrinsics::VerticalFovDeg() const {
     return (std::atan2(cy + 0.5, fy) + std::atan2(height - (cy + 0.5), fy)) * 180 / std::numbers::pi;
 }
 
+std::string ImageSideLimitMessage(const std::string& what, int64_t value) {
+    return what + " " + std::to_string(value) + " is above the limit of " + std::to_string(kMaxImageSide) +
+           " pixels, which cannot be raised: it is the largest image Mesa's OSMesa renders";
+}
+
 }  // namespace berrysynth::scene

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -18,6 +19,12 @@ enum class DistortionModel {
 };
 std::string DistortionModelName(DistortionModel model);
 std::optional<DistortionModel> ParseDistortionModel(const std::string& name);
+
+// The largest image side: Mesa's OSMesa (llvmpipe) renders no larger framebuffer, so the limit
+// cannot be raised.
+inline constexpr int kMaxImageSide = 16384;
+// The message for an image side `value` above kMaxImageSide, `what` naming the key.
+std::string ImageSideLimitMessage(const std::string& what, int64_t value);
 
 struct CameraIntrinsics {
     std::string name = "pinhole";

@@ -277,14 +277,22 @@ CameraIntrinsics ReadStream(const FileReader& r, const YAML::Node& node, RealSen
         seen.push_back(key);
     }
     CameraIntrinsics k;
-    k.width = r.Integer(r.Required(node, "width", what), what + ": width", 1, 16384);
-    k.height = r.Integer(r.Required(node, "height", what), what + ": height", 1, 16384);
+    for (const char* side : {"width", "height"}) {
+        const YAML::Node n = r.Required(node, side, what);
+        const int v = r.Integer(n, what + ": " + side, 1, 1 << 30);
+        if (v > kMaxImageSide) r.Fail(n, ImageSideLimitMessage(what + ": " + side, v));
+        (side[0] == 'w' ? k.width : k.height) = v;
+    }
     const YAML::Node fx = r.Required(node, "fx", what), fy = r.Required(node, "fy", what);
     const YAML::Node ppx = r.Required(node, "ppx", what), ppy = r.Required(node, "ppy", what);
     k.fx = r.Number(fx, what + ": fx");
     k.fy = r.Number(fy, what + ": fy");
     if (k.fx <= 0) r.Fail(fx, what + ": fx must be a positive focal length in pixels");
     if (k.fy <= 0) r.Fail(fy, what + ": fy must be a positive focal length in pixels");
+    // librealsense writes focal lengths in pixels; below 1 px the value is in another unit
+    // (metres, or normalised by the image size), and the renderer's rays would overflow.
+    if (k.fx < 1) r.Fail(fx, what + ": fx must be at least 1 pixel (librealsense gives focal lengths in pixels, not metres or normalised units)");
+    if (k.fy < 1) r.Fail(fy, what + ": fy must be at least 1 pixel (librealsense gives focal lengths in pixels, not metres or normalised units)");
     k.cx = r.Number(ppx, what + ": ppx");
     k.cy = r.Number(ppy, what + ": ppy");
     if (k.cx < -0.5 || k.cx > k.width - 0.5) {
@@ -388,9 +396,9 @@ std::optional<RealSensePreset> FindRealSensePreset(std::string_view camera, int 
 }
 
 std::optional<std::string> IntrinsicsProblem(const CameraIntrinsics& k) {
-    if (k.width < 1 || k.height < 1 || k.width > 16384 || k.height > 16384) {
+    if (k.width < 1 || k.height < 1 || k.width > kMaxImageSide || k.height > kMaxImageSide) {
         return "the image size " + std::to_string(k.width) + "x" + std::to_string(k.height) +
-               " must lie in 1..16384 pixels per side";
+               " must lie in 1.." + std::to_string(kMaxImageSide) + " pixels per side (Mesa's OSMesa renders no larger image)";
     }
     if (!(std::isfinite(k.fx) && k.fx > 0)) return "fx must be a positive focal length in pixels";
     if (!(std::isfinite(k.fy) && k.fy > 0)) return "fy must be a positive focal length in pixels";

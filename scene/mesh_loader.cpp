@@ -43,15 +43,24 @@ Mesh LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
     // PreTransformVertices flattens the node hierarchy with its transforms; points and lines
     // are dropped by SortByPType + the ignore flags.
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-    const aiScene* scene = importer.ReadFile(
-        path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                           aiProcess_PreTransformVertices | aiProcess_SortByPType |
-                           aiProcess_GenSmoothNormals | aiProcess_FindInvalidData |
-                           aiProcess_ValidateDataStructure);
-    if (scene == nullptr) {
-        ThrowBadInput(where + ": cannot be read: " + importer.GetErrorString() +
-                      "; re-export it as OBJ, PLY, STL, DAE, glTF or FBX with triangle faces and finite vertex positions");
+    const std::string reexport = "; re-export it as OBJ, PLY, STL, DAE, glTF or FBX with triangle faces and finite vertex positions";
+    const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
+    if (scene == nullptr) ThrowBadInput(where + ": cannot be read: " + importer.GetErrorString() + reexport);
+    // Checked before post-processing: FindInvalidData would drop a mesh with a NaN vertex and
+    // leave only "no meshes remaining".
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+        const aiMesh* in = scene->mMeshes[m];
+        for (unsigned i = 0; i < in->mNumVertices; ++i) {
+            const aiVector3D& v = in->mVertices[i];
+            if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
+                ThrowBadInput(where + ": vertex " + std::to_string(i) + " is not finite (NaN or infinite); repair the mesh");
+            }
+        }
     }
+    scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                         aiProcess_PreTransformVertices | aiProcess_SortByPType |
+                                         aiProcess_GenSmoothNormals | aiProcess_FindInvalidData);
+    if (scene == nullptr) ThrowBadInput(where + ": cannot be read: " + importer.GetErrorString() + reexport);
     Mesh out;
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
         const aiMesh* in = scene->mMeshes[m];
@@ -60,8 +69,9 @@ Mesh LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
         const Eigen::Vector3f fallback = MaterialColor(scene, in);
         for (unsigned i = 0; i < in->mNumVertices; ++i) {
             const aiVector3D& v = in->mVertices[i];
+            // The file's node transforms can still overflow finite vertices.
             if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
-                ThrowBadInput(where + ": vertex " + std::to_string(i) + " is not finite (NaN or infinite); repair the mesh");
+                ThrowBadInput(where + ": vertex " + std::to_string(i) + " is not finite after the file's node transforms; repair the mesh");
             }
             part.positions.emplace_back(v.x, v.y, v.z);
             part.normals.push_back(in->HasNormals() ? Eigen::Vector3f(in->mNormals[i].x, in->mNormals[i].y, in->mNormals[i].z) : Eigen::Vector3f::UnitZ());

@@ -1,7 +1,12 @@
 #include "scene/sampler.h"
 
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <functional>
+#include <mutex>
 #include <numbers>
+#include <thread>
 
 #include "scene/procedural/strawberry.h"
 
@@ -93,9 +98,40 @@ StrawberryParams SampleBerry(const ProceduralBerrySpec& p, Rng& rng) {
     return b;
 }
 
+PlantParams SamplePlant(const FoliageSpec& f, Rng& rng) {
+    PlantParams p = DefaultPlant();
+    p.leaf_count = static_cast<int>(std::lround(f.leaf_count.Sample(rng)));
+    p.leaf.leaflet_length_m = static_cast<float>(f.leaflet_length_m.Sample(rng));
+    p.lod = static_cast<float>(f.lod.Sample(rng));
+    p.truss_count = 10;
+    p.seed = rng.NextU64();
+    return p;
+}
+
+// With `variants` N > 0, instances take one of N parameter sets drawn from the spec seed alone,
+// the same in every frame, so their meshes are generated once per run.
+template <typename Params, typename Spec, typename Draw>
+Params Variant(const Spec& s, uint64_t spec_seed, uint64_t group_tag, uint64_t v, Draw draw) {
+    Rng variant_rng(SplitMix64(SplitMix64(spec_seed ^ group_tag) ^ v));
+    return draw(s, variant_rng);
+}
+
+template <typename Params, typename Spec, typename Draw>
+Params DrawVariant(const Spec& s, int variants, uint64_t spec_seed, uint64_t group_tag, Rng& rng, Draw draw) {
+    if (variants == 0) return draw(s, rng);
+    return Variant<Params>(s, spec_seed, group_tag, static_cast<uint64_t>(rng.UniformInt(variants)), draw);
+}
+
+constexpr uint64_t kPlantGroupTag = 0x1000;  // foliage group g draws with tag 0x1000 + g, fruit with g
+
 struct Placed {
     Eigen::Vector3d centre;
     double radius;
+};
+
+struct PlacedPlant {
+    Eigen::Isometry3d world_from_plant;
+    PlantAsset asset;
 };
 
 }  // namespace
@@ -143,7 +179,21 @@ FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, 
         f.lights.push_back(l);
     }
 
-    // Fruit first (ids 1..n, in spec order), then their stalks, then the ground.
+    // Plants are drawn first so that fruit can be kept out of their leaves.
+    std::vector<PlacedPlant> plants;
+    for (size_t g = 0; g < spec.foliage.size(); ++g) {
+        const FoliageSpec& fs = spec.foliage[g];
+        const int count = static_cast<int>(std::lround(fs.count.Sample(rng)));
+        for (int k = 0; k < count; ++k) {
+            const PlantParams params = DrawVariant<PlantParams>(fs, fs.variants, spec.seed, kPlantGroupTag + g, rng, SamplePlant);
+            PlacedPlant p{Eigen::Isometry3d::Identity(), assets.Plant(params)};
+            p.world_from_plant.translation() = SampleVec3(fs.position, rng);
+            p.world_from_plant.rotate(Eigen::AngleAxisd(fs.yaw_deg.Sample(rng) * kDegToRad, Eigen::Vector3d::UnitZ()));
+            plants.push_back(std::move(p));
+        }
+    }
+
+    // Fruit first (ids 1..n, in spec order), then their stalks, the plants, the ground.
     std::vector<Placed> placed;
     std::vector<Instance> stalks;
     uint16_t next_id = 1;
@@ -154,34 +204,65 @@ FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, 
             Instance inst;
             std::shared_ptr<const Asset> peduncle;
             if (fs.procedural) {
-                const ProceduralFruit berry = assets.Procedural(SampleBerry(*fs.procedural, rng));
+                const StrawberryParams params = DrawVariant<StrawberryParams>(*fs.procedural, fs.procedural->variants, spec.seed, g, rng, SampleBerry);
+                const ProceduralFruit berry = assets.Procedural(params);
                 inst.asset = berry.fruit;
                 peduncle = berry.peduncle;
             } else {
                 inst.asset = assets.MeshFruit(g);
             }
             // Rejection sampling on spheres as wide as the fruit: bodies never interpenetrate
-            // (the spheres of elongated fruit leave their tips and sepals a little freedom).
+            // each other or leaves (the spheres of elongated fruit leave their tips and sepals a
+            // little freedom).
             const Eigen::Vector3f size = ComputeBounds(inst.asset->mesh).Size();
             const double radius = 0.5 * std::max(size.x(), size.y());
-            Eigen::Vector3d position;
-            for (int tries = 0;; ++tries) {
-                if (tries == kPlacementTries) {
-                    ThrowAt(fs.loc, "cannot place " + std::to_string(count) + " fruit of this group without overlap in " +
-                                        std::to_string(kPlacementTries) + " tries; widen fruit[].position or lower fruit[].count");
+            const auto free = [&](const Eigen::Vector3d& centre) {
+                for (const Placed& p : placed) {
+                    if ((p.centre - centre).norm() < p.radius + radius) return false;
                 }
-                position = SampleVec3(fs.position, rng);
-                bool overlaps = false;
-                for (const Placed& p : placed) overlaps = overlaps || (p.centre - position).norm() < p.radius + radius;
-                if (!overlaps) break;
+                for (const PlacedPlant& p : plants) {
+                    if (p.asset.occupied->IntersectsSphere((p.world_from_plant.inverse() * centre).cast<float>(), static_cast<float>(radius))) return false;
+                }
+                return true;
+            };
+            // Model +Z goes to `direction`; the spin turns the fruit about its own axis first.
+            const auto rotation = [](const Eigen::Vector3d& direction, double spin_rad) -> Eigen::Matrix3d {
+                return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), direction).toRotationMatrix() *
+                       Eigen::AngleAxisd(spin_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+            };
+            const auto fail = [&] {
+                ThrowAt(fs.loc, "cannot place " + std::to_string(count) + " fruit of this group without overlap (with each other or with leaves) in " +
+                                    std::to_string(kPlacementTries) + " tries; widen fruit[].position or lower fruit[].count or foliage[].count");
+            };
+            Eigen::Vector3d position;
+            if (fs.on_plants) {
+                // The top of the fruit's stalk (its calyx without one) hangs at a truss point.
+                BERRYSYNTH_CHECK(!plants.empty());  // the spec loader demands plants
+                const Eigen::Vector3d stem = inst.asset->axis->stem.cast<double>();
+                double stalk_m = 0;
+                if (peduncle) {
+                    for (const Eigen::Vector3f& v : peduncle->mesh.positions) stalk_m = std::max(stalk_m, stem.z() - v.z());
+                }
+                for (int tries = 0;; ++tries) {
+                    if (tries == kPlacementTries) fail();
+                    const PlacedPlant& p = plants[static_cast<size_t>(rng.UniformInt(static_cast<int>(plants.size())))];
+                    const auto& truss = p.asset.truss_points;
+                    const Eigen::Vector3d top = p.world_from_plant * truss[static_cast<size_t>(rng.UniformInt(static_cast<int>(truss.size())))].cast<double>();
+                    const Eigen::Matrix3d r = rotation(SampleAllowedDirection(fs.orientation, camera_from_world, rng), fs.spin_deg.Sample(rng) * kDegToRad);
+                    position = top - r * (stem - stalk_m * Eigen::Vector3d::UnitZ());
+                    inst.world_from_object.linear() = r;
+                    if (free(position)) break;
+                }
+            } else {
+                for (int tries = 0;; ++tries) {
+                    if (tries == kPlacementTries) fail();
+                    position = SampleVec3(fs.position, rng);
+                    if (free(position)) break;
+                }
+                const Eigen::Vector3d direction = SampleAllowedDirection(fs.orientation, camera_from_world, rng);
+                inst.world_from_object.linear() = rotation(direction, fs.spin_deg.Sample(rng) * kDegToRad);
             }
             placed.push_back({position, radius});
-            const Eigen::Vector3d direction = SampleAllowedDirection(fs.orientation, camera_from_world, rng);
-            const double spin = fs.spin_deg.Sample(rng) * kDegToRad;
-            // Model +Z goes to `direction`; the spin turns the fruit about its own axis first.
-            inst.world_from_object.linear() =
-                Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), direction).toRotationMatrix() *
-                Eigen::AngleAxisd(spin, Eigen::Vector3d::UnitZ()).toRotationMatrix();
             inst.world_from_object.translation() = position;
             inst.instance_id = next_id++;
             inst.category = Category::kFruit;
@@ -198,6 +279,14 @@ FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, 
         stalk.instance_id = next_id++;
         f.instances.push_back(stalk);
     }
+    for (const PlacedPlant& p : plants) {
+        Instance leaves;
+        leaves.asset = p.asset.leaves;
+        leaves.world_from_object = p.world_from_plant;
+        leaves.instance_id = next_id++;
+        leaves.category = Category::kLeaf;
+        f.instances.push_back(leaves);
+    }
     if (assets.Ground()) {
         Instance g;
         g.asset = assets.Ground();
@@ -207,6 +296,40 @@ FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, 
         f.instances.push_back(g);
     }
     return f;
+}
+
+void GenerateVariants(const SceneSpec& spec, const AssetLibrary& assets, int threads) {
+    std::vector<std::function<void()>> jobs;
+    for (size_t g = 0; g < spec.fruit.size(); ++g) {
+        const auto& p = spec.fruit[g].procedural;
+        for (int v = 0; p && v < p->variants; ++v) {
+            jobs.push_back([&, g, v] { assets.Procedural(Variant<StrawberryParams>(*p, spec.seed, g, v, SampleBerry)); });
+        }
+    }
+    for (size_t g = 0; g < spec.foliage.size(); ++g) {
+        const FoliageSpec& f = spec.foliage[g];
+        for (int v = 0; v < f.variants; ++v) {
+            jobs.push_back([&, g, v] { assets.Plant(Variant<PlantParams>(f, spec.seed, kPlantGroupTag + g, v, SamplePlant)); });
+        }
+    }
+    std::atomic<size_t> next{0};
+    std::exception_ptr error;
+    std::mutex error_mutex;
+    std::vector<std::thread> pool;
+    for (int t = 0; t < std::max(1, threads); ++t) {
+        pool.emplace_back([&] {
+            for (size_t j; (j = next++) < jobs.size();) {
+                try {
+                    jobs[j]();
+                } catch (...) {
+                    std::lock_guard lock(error_mutex);
+                    if (!error) error = std::current_exception();
+                }
+            }
+        });
+    }
+    for (std::thread& t : pool) t.join();
+    if (error) std::rethrow_exception(error);
 }
 
 }  // namespace berrysynth::scene

@@ -26,5 +26,6 @@ Command AddStatsCommand(CLI::App& app);
 Command AddPreviewCommand(CLI::App& app);
 Command AddReportCommand(CLI::App& app);
 Command AddSweepCommand(CLI::App& app);
+Command AddBenchCommand(CLI::App& app);
 
 }  // namespace berrysynth::tools

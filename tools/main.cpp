@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
         tools::AddPreviewCommand(app),
         tools::AddReportCommand(app),
         tools::AddSweepCommand(app),
+        tools::AddBenchCommand(app),
     };
     try {
         app.parse(argc, argv);

@@ -11,6 +11,7 @@ Command AddRenderCommand(CLI::App& app) {
         exporters::RenderOptions options;
         bool resume = false, force = false;
         std::string shard;
+        std::string format = "coco";
     };
     auto args = std::make_shared<Args>();
     args->options.threads = DefaultThreads();
@@ -24,12 +25,16 @@ Command AddRenderCommand(CLI::App& app) {
     sub->add_option("--frame", args->options.only_frame, "Render only this frame index (bitwise the same as in a full run)")
         ->check(CLI::NonNegativeNumber);
     sub->add_option("--shard", args->shard, "K/N: render the K-th (0-based) of N contiguous blocks of frames");
+    sub->add_option("--format", args->format,
+                    "coco | bop | coco,bop: bop adds OUT/bop/ in the BOP toolkit's layout; the COCO files are always written (they are the run's journal)")
+        ->check(CLI::IsMember({"coco", "bop", "coco,bop", "bop,coco"}));
     sub->add_flag("--resume", args->resume, "Continue an interrupted run in the output folder");
     sub->add_flag("--force", args->force, "Replace berrysynth's files in a non-empty output folder");
     sub->add_flag("-q,--quiet", args->options.quiet, "No progress lines");
     return {sub, [args] {
                 if (args->resume && args->force) throw CLI::ValidationError("--resume and --force exclude each other");
                 exporters::RenderOptions& o = args->options;
+                o.bop = args->format != "coco";
                 if (!args->shard.empty()) {
                     int k = -1, n = 0;
                     char tail = 0;

@@ -76,6 +76,9 @@ struct ProceduralBerrySpec {
     Scalar bend = Scalar::Constant(0);
     Scalar achene_count = Scalar::Constant(220);
     bool peduncle = true;  // a fruit stalk, as its own instance
+    // 0: every instance draws its own berry. N > 0: the group draws N berries once per run (from
+    // the spec seed) and each instance takes one of them, so meshes are generated once and cached.
+    int variants = 0;
     FileLoc loc;
 };
 
@@ -104,13 +107,28 @@ struct FruitSpec {
     Scalar count = Scalar::Constant(1);
     std::filesystem::path mesh;  // resolved against the spec's folder; empty for procedural
     std::string mesh_as_written;  // as the spec names it: recorded in annotations
+    FileLoc mesh_loc;  // the `mesh:` value: where errors in the mesh file point
     Eigen::Vector3d stem{0, 0, 0};  // mesh coordinates (before scale)
     Eigen::Vector3d tip{0, 0, -1};
     double scale = 1.0;           // mesh units to metres
     std::optional<ProceduralBerrySpec> procedural;
     Vec3Spec position;            // world, metres: where the model origin (bbox centre) goes
+    bool on_plants = false;       // `position: on_plants`: hang from the plants' truss points
     OrientationSpec orientation;
     Scalar spin_deg = Scalar::Constant(0);  // rotation about the stem-to-tip axis
+    FileLoc loc;
+};
+
+// A group of `count` procedural strawberry plants (scene/procedural/foliage.h): leaf rosettes
+// whose crowns stand at `position`, turned by `yaw_deg` about world +Z.
+struct FoliageSpec {
+    Scalar count = Scalar::Constant(1);
+    Vec3Spec position;  // world, metres: the crown; leaves rise from it along +Z
+    Scalar yaw_deg;
+    Scalar leaf_count = Scalar::Constant(20);
+    Scalar leaflet_length_m = Scalar::Constant(0.065);
+    Scalar lod = Scalar::Constant(0.5);
+    int variants = 8;  // plants drawn once per run; each plant of a frame takes one (0: all unique)
     FileLoc loc;
 };
 
@@ -135,13 +153,19 @@ struct SceneSpec {
     AmbientSpec ambient;
     std::vector<LightSpec> lights;
     std::vector<FruitSpec> fruit;
+    std::vector<FoliageSpec> foliage;
     SensorSpec sensor;
     OutputSpec output;
     std::string source_yaml;  // the spec's text with includes resolved, for ResolvedSpecYaml
 };
 
-// Limits that protect a machine from a typo; each message names the key to change.
-inline constexpr int kMaxFruitPerFrame = 2000;
+// Limits that protect a machine from a typo; each message names the key to change, the limit,
+// and why it stands where it cannot be raised.
+inline constexpr int kMaxFruitPerFrame = 2000;  // rejection placement is quadratic in the count
+// annotations.json holds every frame and is assembled in memory at the end of a run.
+inline constexpr int64_t kMaxFrames = 100'000'000;
+inline constexpr int kMaxPlantsPerFrame = 200;
+inline constexpr int kMaxVariants = 1000;  // per group: all are kept in memory
 
 // A value put into a spec from outside it (a sweep point, docs/scene-spec.md "Sweeps"). `path`
 // is a dotted key path into the spec's YAML, map keys and list indices (`lights.0.intensity`);

@@ -49,6 +49,25 @@ std::string JoinKeys(const std::vector<std::string>& keys) {
     return out;
 }
 
+// The vector when all three components are constants: checks on it need no sampling and run at
+// load time, before render creates the output folder.
+std::optional<Eigen::Vector3d> ConstantVector(const Vec3Spec& v) {
+    for (const Scalar& s : v) {
+        if (s.Lowest() != s.Highest()) return std::nullopt;
+    }
+    return Eigen::Vector3d(v[0].Lowest(), v[1].Lowest(), v[2].Lowest());
+}
+
+bool IsConstantZero(const Vec3Spec& v) {
+    const auto c = ConstantVector(v);
+    return c && c->norm() < 1e-9;
+}
+
+std::string FruitLimit(const std::string& what) {
+    return what + " the limit of " + std::to_string(kMaxFruitPerFrame) +
+           " fruit per frame (kMaxFruitPerFrame in scene/spec/scene_spec.h; placing fruit without overlap costs the count squared); lower fruit[].count, or raise the limit there and rebuild";
+}
+
 // Reads one spec file, turning yaml-cpp's nodes into typed values with locations.
 class Reader {
 public:
@@ -235,8 +254,13 @@ CameraIntrinsics ReadIntrinsics(const Reader& r, const YAML::Node& node) {
                 {"width", "height", "fx", "fy", "cx", "cy", "distortion_model", "distortion_coeffs"});
     CameraIntrinsics k;
     k.name = "custom";
-    k.width = static_cast<int>(r.Integer(Required(r, node, "width", "camera.intrinsics"), "camera.intrinsics.width", 1, 16384));
-    k.height = static_cast<int>(r.Integer(Required(r, node, "height", "camera.intrinsics"), "camera.intrinsics.height", 1, 16384));
+    for (const char* side : {"width", "height"}) {
+        const std::string what = std::string("camera.intrinsics.") + side;
+        const YAML::Node n = Required(r, node, side, "camera.intrinsics");
+        const int64_t v = r.Integer(n, what, 1, int64_t{1} << 40);
+        if (v > kMaxImageSide) r.Fail(n, ImageSideLimitMessage(what, v));
+        (side[0] == 'w' ? k.width : k.height) = static_cast<int>(v);
+    }
     k.fx = r.Number(Required(r, node, "fx", "camera.intrinsics"), "camera.intrinsics.fx");
     k.fy = r.Number(Required(r, node, "fy", "camera.intrinsics"), "camera.intrinsics.fy");
     if (k.fx <= 0) r.Fail(node["fx"], "camera.intrinsics.fx must be a positive focal length in pixels");
@@ -293,6 +317,10 @@ CameraSpec ReadCamera(const Reader& r, const YAML::Node& node) {
         l.loc = r.Loc(look);
         l.eye = r.Vector3Distribution(Required(r, look, "eye", "camera.look_at"), "camera.look_at.eye");
         l.target = r.Vector3Distribution(Required(r, look, "target", "camera.look_at"), "camera.look_at.target");
+        const auto eye = ConstantVector(l.eye), target = ConstantVector(l.target);
+        if (eye && target && (*eye - *target).norm() < 1e-6) {
+            r.Fail(look, "camera.look_at: eye and target coincide; move the eye away from the target");
+        }
         if (look["up"]) {
             l.up = r.Vector3(look["up"], "camera.look_at.up");
             if (l.up.norm() < 1e-9) r.Fail(look["up"], "camera.look_at.up must not be zero");
@@ -344,6 +372,7 @@ LightSpec ReadLight(const Reader& r, const YAML::Node& node) {
     if (type == "directional") {
         l.type = LightSpec::Type::kDirectional;
         l.direction = r.Vector3Distribution(Required(r, node, "direction", "a directional light"), "lights[].direction");
+        if (IsConstantZero(l.direction)) r.Fail(node["direction"], "a light's direction must not be zero");
         if (node["position"]) r.Fail(node["position"], "a directional light has a direction, not a position; remove 'position' or use type: point");
     } else if (type == "point") {
         l.type = LightSpec::Type::kPoint;
@@ -362,7 +391,7 @@ const std::vector<std::string> kShapeNames = {"conical", "long_conical", "globos
                                               "biconical", "wedged", "ovoid", "oblate"};
 
 ProceduralBerrySpec ReadProcedural(const Reader& r, const YAML::Node& node) {
-    r.ExpectMap(node, "fruit[].procedural", {"shape", "shape_weights", "width_m", "length_to_width", "ripeness", "bend", "achene_count", "lod", "peduncle"});
+    r.ExpectMap(node, "fruit[].procedural", {"shape", "shape_weights", "width_m", "length_to_width", "ripeness", "bend", "achene_count", "lod", "peduncle", "variants"});
     ProceduralBerrySpec p;
     p.loc = r.Loc(node);
     const YAML::Node shape = node["shape"];
@@ -403,14 +432,32 @@ ProceduralBerrySpec ReadProcedural(const Reader& r, const YAML::Node& node) {
         if (v != "true" && v != "false") r.Fail(node["peduncle"], "fruit[].procedural.peduncle must be true or false");
         p.peduncle = v == "true";
     }
+    if (node["variants"]) p.variants = static_cast<int>(r.Integer(node["variants"], "fruit[].procedural.variants", 0, kMaxVariants));
     return p;
+}
+
+FoliageSpec ReadFoliage(const Reader& r, const YAML::Node& node) {
+    r.ExpectMap(node, "foliage[]", {"count", "position", "yaw_deg", "leaf_count", "leaflet_length_m", "lod", "variants"});
+    FoliageSpec f;
+    f.loc = r.Loc(node);
+    if (node["count"]) f.count = r.Distribution(node["count"], "foliage[].count", 0, kMaxPlantsPerFrame);
+    f.position = r.Vector3Distribution(Required(r, node, "position", "a foliage group"), "foliage[].position");
+    f.yaw_deg = node["yaw_deg"] ? r.Distribution(node["yaw_deg"], "foliage[].yaw_deg") : Scalar{Scalar::Kind::kUniform, 0, 360};
+    if (node["leaf_count"]) f.leaf_count = r.Distribution(node["leaf_count"], "foliage[].leaf_count", 1, 64);
+    if (node["leaflet_length_m"]) f.leaflet_length_m = r.Distribution(node["leaflet_length_m"], "foliage[].leaflet_length_m", 0.04, 0.09);
+    if (node["lod"]) f.lod = r.Distribution(node["lod"], "foliage[].lod", 0, 1);
+    if (node["variants"]) f.variants = static_cast<int>(r.Integer(node["variants"], "foliage[].variants", 0, kMaxVariants));
+    return f;
 }
 
 OrientationSpec ReadOrientation(const Reader& r, const YAML::Node& fruit) {
     OrientationSpec o;
     o.loc = r.Loc(fruit);
     if (fruit["direction"] && fruit["orientation"]) r.Fail(fruit["orientation"], "a fruit has both direction and orientation; keep one");
-    if (fruit["direction"]) o.direction = r.Vector3Distribution(fruit["direction"], "fruit[].direction");
+    if (fruit["direction"]) {
+        o.direction = r.Vector3Distribution(fruit["direction"], "fruit[].direction");
+        if (IsConstantZero(o.direction)) r.Fail(fruit["direction"], "fruit[].direction must not be zero");
+    }
     if (const YAML::Node node = fruit["orientation"]) {
         o.loc = r.Loc(node);
         if (node.IsScalar()) {
@@ -459,7 +506,10 @@ FruitSpec ReadFruit(const Reader& r, const YAML::Node& node) {
     r.ExpectMap(node, "fruit[]", {"count", "mesh", "stem", "tip", "scale", "procedural", "position", "direction", "orientation", "spin_deg"});
     FruitSpec f;
     f.loc = r.Loc(node);
-    if (node["count"]) f.count = r.Distribution(node["count"], "fruit[].count", 0, kMaxFruitPerFrame);
+    if (node["count"]) {
+        f.count = r.Distribution(node["count"], "fruit[].count", 0);
+        if (f.count.Highest() > kMaxFruitPerFrame) r.Fail(node["count"], FruitLimit("fruit[].count can reach " + std::to_string(std::llround(std::min(f.count.Highest(), 1e18))) + ", above"));
+    }
     if (node["mesh"] && node["procedural"]) r.Fail(node["procedural"], "a fruit has both mesh and procedural; keep one");
     if (const YAML::Node p = node["procedural"]) {
         f.procedural = ReadProcedural(r, p);
@@ -470,6 +520,7 @@ FruitSpec ReadFruit(const Reader& r, const YAML::Node& node) {
         const YAML::Node mesh = Required(r, node, "mesh", "a fruit (or give 'procedural')");
         f.mesh_as_written = r.String(mesh, "fruit[].mesh");
         f.mesh = r.file().parent_path() / f.mesh_as_written;
+        f.mesh_loc = r.Loc(mesh);
         if (!std::filesystem::is_regular_file(f.mesh)) {
             r.Fail(mesh, "mesh file '" + f.mesh_as_written + "' not found (looked for " + f.mesh.string() + "; paths are relative to the spec's folder)");
         }
@@ -478,7 +529,13 @@ FruitSpec ReadFruit(const Reader& r, const YAML::Node& node) {
         if ((f.tip - f.stem).norm() < 1e-9) r.Fail(node["tip"], "fruit[].tip must differ from fruit[].stem: they define the fruit's axis");
         if (node["scale"]) f.scale = r.Number(node["scale"], "fruit[].scale", 1e-6, 1e6);
     }
-    f.position = r.Vector3Distribution(Required(r, node, "position", "a fruit"), "fruit[].position");
+    const YAML::Node position = Required(r, node, "position", "a fruit");
+    if (position.IsScalar() && position.Scalar() == "on_plants") {
+        f.on_plants = true;
+    } else {
+        if (!position.IsSequence()) r.Fail(position, "fruit[].position must be [x, y, z] (numbers or distributions) or on_plants");
+        f.position = r.Vector3Distribution(position, "fruit[].position");
+    }
     f.orientation = ReadOrientation(r, node);
     if (node["spin_deg"]) f.spin_deg = r.Distribution(node["spin_deg"], "fruit[].spin_deg");
     return f;
@@ -568,7 +625,7 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
             ApplyOverride(r, root, o);
         }
     }
-    r.ExpectMap(root, "the spec", {"include", "seed", "frames", "camera", "background", "ambient", "lights", "fruit", "sensor", "output"});
+    r.ExpectMap(root, "the spec", {"include", "seed", "frames", "camera", "background", "ambient", "lights", "fruit", "foliage", "sensor", "output"});
 
     SceneSpec spec;
     YAML::Emitter resolved;  // this file's YAML, or the base's with this file's sections put in
@@ -595,7 +652,13 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
     }
     spec.file = name;
     if (root["seed"]) spec.seed = static_cast<uint64_t>(r.Integer(root["seed"], "seed", 0, (int64_t{1} << 53)));
-    if (root["frames"]) spec.frames = r.Integer(root["frames"], "frames", 1, 100'000'000);
+    if (root["frames"]) {
+        spec.frames = r.Integer(root["frames"], "frames", 1, int64_t{1} << 53);
+        if (spec.frames > kMaxFrames) {
+            r.Fail(root["frames"], "frames " + root["frames"].Scalar() + " is above the limit of " + std::to_string(kMaxFrames) +
+                                       " frames per dataset, which cannot be raised: annotations.json holds every frame and is built in memory; render several datasets with different seeds");
+        }
+    }
     const bool base = static_cast<bool>(root["include"]);
     if (root["camera"] || !base) spec.camera = ReadCamera(r, Required(r, root, "camera", "the spec"));
     if (root["background"]) spec.background = ReadBackground(r, root["background"]);
@@ -616,9 +679,21 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
             most += spec.fruit.back().count.Highest();
         }
         if (most > kMaxFruitPerFrame) {
-            r.Fail(fruit, "up to " + std::to_string(static_cast<int64_t>(most)) + " fruit per frame exceeds the limit of " + std::to_string(kMaxFruitPerFrame) + "; lower fruit[].count");
+            r.Fail(fruit, FruitLimit("up to " + std::to_string(static_cast<int64_t>(most)) + " fruit per frame exceed"));
         }
         if (most < 1) r.Fail(fruit, "every fruit count is 0: a dataset needs at least one fruit to annotate; raise a fruit[].count above 0");
+    }
+    if (const YAML::Node foliage = root["foliage"]) {
+        if (!foliage.IsSequence()) r.Fail(foliage, "foliage must be a list of plant groups, each starting with '- '");
+        spec.foliage.clear();
+        double most = 0;
+        for (const auto& f : foliage) {
+            spec.foliage.push_back(ReadFoliage(r, f));
+            most += spec.foliage.back().count.Highest();
+        }
+        if (most > kMaxPlantsPerFrame) {
+            r.Fail(foliage, "up to " + std::to_string(static_cast<int64_t>(most)) + " plants per frame exceeds the limit of " + std::to_string(kMaxPlantsPerFrame) + "; lower foliage[].count");
+        }
     }
     if (const YAML::Node sensor = root["sensor"]) {
         r.ExpectMap(sensor, "sensor", {"depth_noise"});
@@ -629,7 +704,12 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
             spec.sensor.realsense_depth = v == "realsense";
         }
     }
-    if (spec.sensor.realsense_depth && !spec.camera.realsense) {
+    double plants = 0;
+    for (const FoliageSpec& g : spec.foliage) plants += g.count.Lowest();
+    for (const FruitSpec& f : spec.fruit) {
+        if (f.on_plants && plants < 1) ThrowAt(f.loc, "fruit[].position: on_plants needs at least one plant in every frame; add a foliage group with count >= 1");
+    }
+        if (spec.sensor.realsense_depth && !spec.camera.realsense) {
         ThrowAt(spec.sensor.loc, "sensor.depth_noise: realsense needs camera.preset (the stereo baseline comes from the camera model)");
     }
     if (const YAML::Node out = root["output"]) {

@@ -267,6 +267,33 @@ TEST(IntrinsicsFileTest, BadFilesSayWhereAndWhat) {
               "unit.json:1:59: depth intrinsics: fy must be a number, not '50e'");
 }
 
+// Focal lengths in metres or normalised by the image size are the usual mix-up; the image size
+// limit cannot be raised, and the message says so.
+TEST(IntrinsicsFileTest, ImpossibleValuesInAFileOnDiskAreRefused) {
+    const std::filesystem::path file = testing::ScratchDir() / "normalised_unit.json";
+    std::ofstream(file) << "{\"width\": 848, \"height\": 480, \"ppx\": 424, \"ppy\": 240,\n"
+                           " \"fx\": 0.62, \"fy\": 0.62}\n";
+    try {
+        LoadIntrinsicsFile(file, RealSenseStream::kDepth);
+        ADD_FAILURE() << "fx = 0.62 px was accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), Error::Kind::kBadInput);
+        EXPECT_EQ(std::string(e.what()),
+                  file.string() + ":2:8: depth intrinsics: fx must be at least 1 pixel (librealsense "
+                                  "gives focal lengths in pixels, not metres or normalised units)");
+    }
+    std::string s = std::string(kDepth) + "}";
+    s.replace(s.find("fy: 422"), 7, "fy: 0.5");
+    EXPECT_EQ(ErrorOf(s),
+              "unit.json:1:60: depth intrinsics: fy must be at least 1 pixel (librealsense gives "
+              "focal lengths in pixels, not metres or normalised units)");
+    s = std::string(kDepth) + "}";
+    s.replace(s.find("width: 848"), 10, "width: 100000");
+    EXPECT_EQ(ErrorOf(s),
+              "unit.json:1:9: depth intrinsics: width 100000 is above the limit of 16384 pixels, "
+              "which cannot be raised: it is the largest image Mesa's OSMesa renders");
+}
+
 TEST(IntrinsicsFileTest, MissingFile) {
     const std::filesystem::path file = testing::ScratchDir() / "nope.json";
     try {

@@ -1,0 +1,30 @@
+// Which cells of space a mesh's surface passes through: the placement test that keeps fruit out
+// of leaves without physics (docs/scene-spec.md "foliage").
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <unordered_set>
+
+#include "scene/mesh.h"
+
+namespace berrysynth::scene {
+
+class OccupancyGrid {
+public:
+    // Marks every cell of edge `cell_m` that holds a vertex, an edge midpoint or a triangle
+    // centroid; exact for triangles smaller than a cell, which leaf meshes are at any lod.
+    OccupancyGrid(const Mesh& mesh, float cell_m);
+
+    // Conservative: true if any occupied cell overlaps the sphere (model coordinates).
+    bool IntersectsSphere(const Eigen::Vector3f& centre, float radius_m) const;
+
+private:
+    static uint64_t Key(const Eigen::Vector3i& cell);
+    Eigen::Vector3i Cell(const Eigen::Vector3f& p) const;
+
+    float cell_m_;
+    std::unordered_set<uint64_t> occupied_;
+};
+
+}  // namespace berrysynth::scene
