@@ -1,6 +1,7 @@
 #include "exporters/coco_json.h"
 
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -54,6 +55,13 @@ public:
         std::array<T, N> out{};
         for (size_t i = 0; i < N; ++i) {
             if (!v[i].is_number()) Fail(where_ + "." + key + " must be a list of numbers");
+            if constexpr (std::is_integral_v<T>) {
+                // Converting 1e44 to int is undefined behaviour (found by tools/fuzz).
+                if (!v[i].is_number_integer() || v[i].get<double>() < std::numeric_limits<T>::min() ||
+                    v[i].get<double>() > std::numeric_limits<T>::max()) {
+                    Fail(where_ + "." + key + " must be a list of " + std::to_string(N) + " integers");
+                }
+            }
             out[i] = v[i].get<T>();
         }
         return out;

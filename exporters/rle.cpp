@@ -109,7 +109,9 @@ std::optional<Rle> FromCompressedString(const std::string& s, int height, int wi
         int k = 0;
         bool more = true;
         while (more) {
-            if (p >= s.size() || k > 60) return std::nullopt;
+            // A count is 32 bits, its delta 34 with the sign: 7 characters of 5 bits. More would
+            // shift past 64 bits (found by tools/fuzz).
+            if (p >= s.size() || k >= 35) return std::nullopt;
             const int c = static_cast<unsigned char>(s[p]) - 48;
             if (c < 0 || c > 63) return std::nullopt;
             x |= static_cast<int64_t>(c & 0x1f) << k;

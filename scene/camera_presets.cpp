@@ -279,9 +279,9 @@ CameraIntrinsics ReadStream(const FileReader& r, const YAML::Node& node, RealSen
     CameraIntrinsics k;
     for (const char* side : {"width", "height"}) {
         const YAML::Node n = r.Required(node, side, what);
-        const int v = r.Integer(n, what + ": " + side, 1, 1 << 30);
-        if (v > kMaxImageSide) r.Fail(n, ImageSideLimitMessage(what + ": " + side, v));
-        (side[0] == 'w' ? k.width : k.height) = v;
+        const double asked = r.Number(n, what + ": " + side);
+        if (asked > kMaxImageSide) r.Fail(n, ImageSideLimitMessage(what + ": " + side, std::llround(std::min(asked, 1e18))));
+        (side[0] == 'w' ? k.width : k.height) = r.Integer(n, what + ": " + side, 1, kMaxImageSide);
     }
     const YAML::Node fx = r.Required(node, "fx", what), fy = r.Required(node, "fy", what);
     const YAML::Node ppx = r.Required(node, "ppx", what), ppy = r.Required(node, "ppy", what);

@@ -257,9 +257,9 @@ CameraIntrinsics ReadIntrinsics(const Reader& r, const YAML::Node& node) {
     for (const char* side : {"width", "height"}) {
         const std::string what = std::string("camera.intrinsics.") + side;
         const YAML::Node n = Required(r, node, side, "camera.intrinsics");
-        const int64_t v = r.Integer(n, what, 1, int64_t{1} << 40);
-        if (v > kMaxImageSide) r.Fail(n, ImageSideLimitMessage(what, v));
-        (side[0] == 'w' ? k.width : k.height) = static_cast<int>(v);
+        const double asked = r.Number(n, what);
+        if (asked > kMaxImageSide) r.Fail(n, ImageSideLimitMessage(what, std::llround(std::min(asked, 1e18))));
+        (side[0] == 'w' ? k.width : k.height) = static_cast<int>(r.Integer(n, what, 1, kMaxImageSide));
     }
     k.fx = r.Number(Required(r, node, "fx", "camera.intrinsics"), "camera.intrinsics.fx");
     k.fy = r.Number(Required(r, node, "fy", "camera.intrinsics"), "camera.intrinsics.fy");
@@ -653,11 +653,11 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
     spec.file = name;
     if (root["seed"]) spec.seed = static_cast<uint64_t>(r.Integer(root["seed"], "seed", 0, (int64_t{1} << 53)));
     if (root["frames"]) {
-        spec.frames = r.Integer(root["frames"], "frames", 1, int64_t{1} << 53);
-        if (spec.frames > kMaxFrames) {
+        if (r.Number(root["frames"], "frames") > kMaxFrames) {
             r.Fail(root["frames"], "frames " + root["frames"].Scalar() + " is above the limit of " + std::to_string(kMaxFrames) +
                                        " frames per dataset, which cannot be raised: annotations.json holds every frame and is built in memory; render several datasets with different seeds");
         }
+        spec.frames = r.Integer(root["frames"], "frames", 1, kMaxFrames);
     }
     const bool base = static_cast<bool>(root["include"]);
     if (root["camera"] || !base) spec.camera = ReadCamera(r, Required(r, root, "camera", "the spec"));

@@ -9,6 +9,12 @@
 namespace berrysynth::exporters {
 namespace {
 
+// 13 characters make a 65-bit count; decoding one once shifted past 64 bits (tools/fuzz).
+TEST(RleTest, OverlongCountIsMalformed) {
+    EXPECT_FALSE(FromCompressedString(std::string(12, '`') + "@", 4, 4).has_value());
+    EXPECT_FALSE(FromCompressedString(std::string(7, 'o') + "0", 4, 4).has_value());
+}
+
 TEST(RleTest, DatasetContractSmallVector) {
     // DATASET.md: a 4x3 mask with columns [0,0,1,1] [1,1,1,0] [0,0,0,0].
     cv::Mat mask = (cv::Mat_<uint8_t>(4, 3) << 0, 1, 0, 0, 1, 0, 1, 1, 0, 1, 0, 0);

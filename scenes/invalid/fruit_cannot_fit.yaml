@@ -1,0 +1,8 @@
+# Twenty fruit at one constant position: they cannot be placed without overlap.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - procedural: {shape: conical}
+    count: 20
+    position: [0, 0, 0.1]

@@ -1,0 +1,8 @@
+# A fixed fruit direction of length zero: the fruit axis is undefined.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - procedural: {shape: conical}
+    position: [0, 0, 0.1]
+    direction: [0, 0, 0]

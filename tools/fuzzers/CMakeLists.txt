@@ -1,0 +1,10 @@
+# One libFuzzer binary per input parser (issue 8); the script tools/fuzz builds and runs them.
+set(targets spec rle dataset mesh)
+foreach(target ${targets})
+    add_executable(${target}_fuzzer ${target}_fuzzer.cpp)
+    target_link_options(${target}_fuzzer PRIVATE -fsanitize=fuzzer)
+endforeach()
+target_link_libraries(spec_fuzzer PRIVATE berrysynth_scene)
+target_link_libraries(mesh_fuzzer PRIVATE berrysynth_scene)
+target_link_libraries(rle_fuzzer PRIVATE berrysynth_exporters opencv_imgproc)
+target_link_libraries(dataset_fuzzer PRIVATE berrysynth_exporters)

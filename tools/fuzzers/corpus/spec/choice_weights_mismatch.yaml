@@ -1,0 +1,8 @@
+# Weights count mismatch in a scalar choice: two values, three weights.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - procedural: {shape: conical}
+    position: [0, 0, 0.1]
+    spin_deg: {choice: [0, 90], weights: [1, 1, 1]}

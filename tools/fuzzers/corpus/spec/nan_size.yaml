@@ -1,0 +1,7 @@
+# NaN size: the procedural berry's width_m is .nan.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - procedural: {shape: conical, width_m: .nan}
+    position: [0, 0, 0.1]
