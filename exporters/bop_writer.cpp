@@ -168,6 +168,10 @@ std::string BopWriter::StageModel(const scene::Asset& asset) {
 void BopWriter::WriteFrame(const scene::FrameDescription& frame, const renderer::RenderedFrame& rendered,
                            const FrameRecord& record, const cv::Mat& depth_units) {
     const ImageRecord& im = record.image;
+    // BOP has one pixel grid per image: rgb, depth and masks.
+    if (depth_units.size() != rendered.instance_ids.size()) {
+        ThrowBadInput("--format bop needs the depth on the colour image's pixel grid (sensor.depth_alignment: aligned_to_color); drop bop from --format for raw depth streams");
+    }
     const BopImageId id = BopImageOf(im.frame_index);
     const fs::path scene = dir_ / BopSceneDir(id.scene_id);
     std::error_code ec;

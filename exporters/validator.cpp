@@ -4,6 +4,8 @@
 #include <atomic>
 #include <cmath>
 #include <map>
+#include <cstring>
+#include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -33,6 +35,34 @@ std::string Str(const T& values) {
 
 Eigen::Vector3d Vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
+// Pixels per instance id: one row-major pass over the map for all of a frame's annotations.
+std::vector<int64_t> CountIds(const cv::Mat& ids) {
+    std::vector<int64_t> count(65536, 0);
+    for (int y = 0; y < ids.rows; ++y) {
+        const uint16_t* row = ids.ptr<uint16_t>(y);
+        for (int x = 0; x < ids.cols; ++x) ++count[row[x]];
+    }
+    return count;
+}
+
+// Whether `rle` is exactly ids == id: as many pixels as the map has of `id`, each of them `id`.
+// Costs the mask's area, where re-encoding the map would cost a column-major pass per fruit.
+bool SameMask(const Rle& rle, const cv::Mat& ids, uint16_t id, int64_t id_pixels) {
+    int64_t total = 0;
+    for (uint32_t c : rle.counts) total += c;
+    if (total != static_cast<int64_t>(ids.total()) || rle.Area() != id_pixels) return false;
+    int64_t at = 0;
+    for (size_t i = 0; i < rle.counts.size(); ++i) {
+        if (i % 2 == 1) {
+            for (int64_t p = at; p < at + rle.counts[i]; ++p) {
+                if (ids.at<uint16_t>(static_cast<int>(p % ids.rows), static_cast<int>(p / ids.rows)) != id) return false;
+            }
+        }
+        at += rle.counts[i];
+    }
+    return true;
+}
+
 class FrameChecker {
 public:
     FrameChecker(const fs::path& dir, const FrameRecord& frame, std::vector<Problem>& out)
@@ -41,18 +71,54 @@ public:
     void Run() {
         const ImageRecord& im = frame_.image;
         if (im.id != im.frame_index + 1) Report(im.file_name, im.id, "image id", "frame_index + 1 = " + std::to_string(im.frame_index + 1), std::to_string(im.id));
-        const cv::Mat rgb = Load(im.file_name, CV_8UC3);
+        CheckRgb(im.file_name);
         const cv::Mat depth = Load(im.depth_file_name, CV_16UC1);
         const cv::Mat ids = Load(im.instances_file_name, CV_16UC1);
-        (void)rgb;
         if (ids.empty()) return;
-        for (const AnnotationRecord& a : frame_.annotations) CheckAnnotation(a, ids, depth);
+        const std::vector<int64_t> id_pixels = CountIds(ids);
+        for (const AnnotationRecord& a : frame_.annotations) CheckAnnotation(a, ids, id_pixels, depth);
     }
 
 private:
     void Report(const std::string& file, long long id, const std::string& what, const std::string& expected = "",
                 const std::string& found = "") {
         out_.push_back({file, id, what, expected, found});
+    }
+
+    // No label depends on the colours, so a PNG is checked from its header and trailer rather
+    // than decoded (decoding was a third of the validator's time); JPEG is decoded.
+    void CheckRgb(const std::string& name) {
+        if (!name.ends_with(".png")) {
+            Load(name, CV_8UC3);
+            return;
+        }
+        std::ifstream in(dir_ / name, std::ios::binary);
+        if (!in) {
+            Report(name, frame_.image.id, "file is missing");
+            return;
+        }
+        unsigned char head[26] = {}, tail[8] = {};
+        in.read(reinterpret_cast<char*>(head), sizeof head);
+        const bool whole_head = in.gcount() == sizeof head;
+        in.seekg(-12, std::ios::end);
+        in.read(reinterpret_cast<char*>(tail), sizeof tail);
+        static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+        if (!whole_head || !in || std::memcmp(head, kSignature, 8) != 0 || std::memcmp(head + 12, "IHDR", 4) != 0 ||
+            std::memcmp(tail + 4, "IEND", 4) != 0) {
+            Report(name, frame_.image.id, "cannot be decoded as an image (not a PNG, or truncated)");
+            return;
+        }
+        const auto be32 = [](const unsigned char* p) { return (p[0] << 24) | (p[1] << 16) | (p[2] << 8) | p[3]; };
+        const cv::Size found(be32(head + 16), be32(head + 20));
+        const int bit_depth = head[24], colour_type = head[25];
+        // What cv::imread(IMREAD_UNCHANGED) would give: palette images decode to 3 channels.
+        const int channels = colour_type == 0 ? 1 : colour_type == 4 ? 2 : colour_type == 6 ? 4 : 3;
+        const int type = CV_MAKETYPE(bit_depth == 16 ? CV_16U : CV_8U, channels);
+        if (type != CV_8UC3) {
+            Report(name, frame_.image.id, "pixel type", cv::typeToString(CV_8UC3), cv::typeToString(type) + " (wrong bit depth or channel count)");
+        } else if (found != cv::Size(frame_.image.width, frame_.image.height)) {
+            Report(name, frame_.image.id, "size", std::to_string(frame_.image.width) + "x" + std::to_string(frame_.image.height), std::to_string(found.width) + "x" + std::to_string(found.height));
+        }
     }
 
     cv::Mat Load(const std::string& name, int type) {
@@ -85,7 +151,7 @@ private:
         Report("annotations.json", id, what, e.str(), f.str());
     }
 
-    void CheckAnnotation(const AnnotationRecord& a, const cv::Mat& ids, const cv::Mat& depth) {
+    void CheckAnnotation(const AnnotationRecord& a, const cv::Mat& ids, const std::vector<int64_t>& id_pixels, const cv::Mat& depth) {
         const ImageRecord& im = frame_.image;
         const std::string file = "annotations.json";
         if (a.id < 1) Report(file, a.id, "id must be >= 1 (pycocotools never matches id 0)");
@@ -94,9 +160,9 @@ private:
             Report(file, a.id, "segmentation size", "[" + std::to_string(im.height) + ", " + std::to_string(im.width) + "]", "[" + std::to_string(a.segmentation.height) + ", " + std::to_string(a.segmentation.width) + "]");
             return;
         }
-        const Rle truth = EncodeLabel(ids, static_cast<uint16_t>(a.instance_id));
-        if (truth.counts != a.segmentation.counts) {
-            const cv::Mat diff = Decode(truth) != Decode(a.segmentation);
+        const uint16_t id = static_cast<uint16_t>(a.instance_id);
+        if (a.instance_id != id || !SameMask(a.segmentation, ids, id, id_pixels[id])) {
+            const cv::Mat diff = Decode(EncodeLabel(ids, id)) != Decode(a.segmentation);
             Report(file, a.id, "segmentation", im.instances_file_name + " == " + std::to_string(a.instance_id), "a mask that differs on " + std::to_string(cv::countNonZero(diff)) + " pixels");
         }
         const int64_t area = a.segmentation.Area();
