@@ -14,6 +14,7 @@
 #include "exporters/annotator.h"
 #include "exporters/bop_writer.h"
 #include "exporters/coco_json.h"
+#include "exporters/png_encoder.h"
 #include "scene/error.h"
 
 namespace berrysynth::exporters {
@@ -30,13 +31,11 @@ std::string ManifestJson(const RunManifest& m) {
         .dump(1);
 }
 
-std::vector<uchar> Encode(const cv::Mat& image, const std::string& ext, int jpeg_quality, const fs::path& path) {
+std::string Encode(const cv::Mat& image, const std::string& ext, int jpeg_quality, const fs::path& path) {
+    if (ext == ".png") return EncodePng(image);
     std::vector<uchar> bytes;
-    // Level 1: most of PNG's size gain at a fraction of the default level's time.
-    const std::vector<int> params = ext == ".jpg" ? std::vector<int>{cv::IMWRITE_JPEG_QUALITY, jpeg_quality}
-                                                  : std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, 1};
-    if (!cv::imencode(ext, image, bytes, params)) ThrowIo("cannot encode " + path.string());
-    return bytes;
+    if (!cv::imencode(ext, image, bytes, {cv::IMWRITE_JPEG_QUALITY, jpeg_quality})) ThrowIo("cannot encode " + path.string());
+    return std::string(bytes.begin(), bytes.end());
 }
 
 }  // namespace
@@ -150,9 +149,9 @@ renderer::StageTimes DatasetWriter::WriteFrame(const scene::FrameDescription& fr
         {&rendered.instance_ids, record.image.instances_file_name}};
     for (const auto& [image, name] : images) {
         const fs::path path = dir_ / name;
-        const std::vector<uchar> bytes = Encode(*image, name.ends_with(".jpg") ? ".jpg" : ".png", jpeg_quality_, path);
+        const std::string bytes = Encode(*image, name.ends_with(".jpg") ? ".jpg" : ".png", jpeg_quality_, path);
         lap(t.encode_ms);
-        WriteFileAtomically(path, std::string(bytes.begin(), bytes.end()));
+        WriteFileAtomically(path, bytes);
         lap(t.write_ms);
     }
     if (bop_) bop_->WriteFrame(frame, rendered, record, depth_units);

@@ -80,8 +80,11 @@ struct RayCaster::Impl {
 
 RayCaster::RayCaster(int threads) : impl_(std::make_unique<Impl>()) {
     impl_->threads = std::max(1, threads);
-    const std::string config = "threads=" + std::to_string(impl_->threads);
-    impl_->device = rtcNewDevice(config.c_str());
+    // BVH builds run on one thread: Debian's Embree builds with TBB, whose workers spin-yield
+    // after every top-level commit and so took CPU from the raster and the writer threads;
+    // one-off asset BVHs and a top level of a few dozen instances do not need them. Rays are
+    // traced on our own `threads` (ParallelRows).
+    impl_->device = rtcNewDevice("threads=1");
     if (impl_->device == nullptr) ThrowIo("Embree could not create a device");
     impl_->device_owner.reset(impl_->device);
     rtcSetDeviceErrorFunction(impl_->device, OnEmbreeError, &impl_->last_error);
@@ -117,31 +120,40 @@ void RayCaster::Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids
     const scene::CameraIntrinsics& k = frame.camera;
     instance_ids.create(k.height, k.width, CV_16U);
     depth_m.create(k.height, k.width, CV_32F);
+    // Packets of 4x2 pixels (8 rays: AVX2's width; Embree splits or widens for other ISAs).
+    constexpr int kTileW = 4, kTileH = 2;
     ParallelRows(k.height, r.threads, [&](int y0, int y1) {
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
         context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        for (int y = y0; y < y1; ++y) {
-            uint16_t* ids = instance_ids.ptr<uint16_t>(y);
-            float* depth = depth_m.ptr<float>(y);
-            for (int x = 0; x < k.width; ++x) {
-                RTCRayHit rh{};
-                // Direction with z = 1, so the hit distance t is the z-depth itself.
-                rh.ray.dir_x = static_cast<float>((x - k.cx) / k.fx);
-                rh.ray.dir_y = static_cast<float>((y - k.cy) / k.fy);
-                rh.ray.dir_z = 1.0f;
-                rh.ray.tnear = 0.0f;
-                rh.ray.tfar = std::numeric_limits<float>::infinity();
-                rh.ray.mask = 0xFFFFFFFF;
-                rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-                rtcIntersect1(r.top, &context, &rh);
-                if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-                    ids[x] = 0;
-                    depth[x] = 0;
-                } else {
-                    ids[x] = frame.instances[rh.hit.instID[0]].instance_id;
-                    depth[x] = rh.ray.tfar;
+        alignas(32) RTCRayHit8 rh;
+        alignas(32) int valid[8];
+        for (int ty = y0; ty < y1; ty += kTileH) {
+            for (int tx = 0; tx < k.width; tx += kTileW) {
+                for (int i = 0; i < 8; ++i) {
+                    const int x = tx + i % kTileW, y = ty + i / kTileW;
+                    valid[i] = x < k.width && y < y1 ? -1 : 0;
+                    // Direction with z = 1, so the hit distance t is the z-depth itself.
+                    rh.ray.org_x[i] = rh.ray.org_y[i] = rh.ray.org_z[i] = 0.0f;
+                    rh.ray.dir_x[i] = static_cast<float>((x - k.cx) / k.fx);
+                    rh.ray.dir_y[i] = static_cast<float>((y - k.cy) / k.fy);
+                    rh.ray.dir_z[i] = 1.0f;
+                    rh.ray.tnear[i] = 0.0f;
+                    rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
+                    rh.ray.time[i] = 0.0f;
+                    rh.ray.mask[i] = 0xFFFFFFFF;
+                    rh.ray.id[i] = 0;
+                    rh.ray.flags[i] = 0;
+                    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+                    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+                }
+                rtcIntersect8(valid, r.top, &context, &rh);
+                for (int i = 0; i < 8; ++i) {
+                    if (!valid[i]) continue;
+                    const int x = tx + i % kTileW, y = ty + i / kTileW;
+                    const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+                    instance_ids.at<uint16_t>(y, x) = hit ? frame.instances[rh.hit.instID[0][i]].instance_id : 0;
+                    depth_m.at<float>(y, x) = hit ? rh.ray.tfar[i] : 0.0f;
                 }
             }
         }

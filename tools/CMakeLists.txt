@@ -6,4 +6,4 @@ target_link_libraries(berrysynth PRIVATE berrysynth_exporters berrysynth_estimat
 # Google Benchmark micro-benchmarks (not tests: they print numbers, nothing asserts a time).
 find_package(benchmark REQUIRED)
 add_executable(berrysynth_micro_bench bench/micro_bench.cpp)
-target_link_libraries(berrysynth_micro_bench PRIVATE berrysynth_exporters benchmark::benchmark)
+target_link_libraries(berrysynth_micro_bench PRIVATE berrysynth_exporters opencv_imgcodecs benchmark::benchmark)

@@ -3,8 +3,10 @@
 // (area and tight box from the runs). `build/bin/berrysynth_micro_bench`.
 #include <benchmark/benchmark.h>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "exporters/png_encoder.h"
 #include "exporters/rle.h"
 
 namespace berrysynth::exporters {
@@ -60,6 +62,43 @@ void BM_AreaAndBbox(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_AreaAndBbox);
+
+// A smooth 640x480 colour image with the discs on it, like a rendered frame.
+cv::Mat ColorFrame() {
+    cv::Mat bgr(480, 640, CV_8UC3);
+    for (int y = 0; y < bgr.rows; ++y) {
+        for (int x = 0; x < bgr.cols; ++x) bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(x / 3, y / 2, (x + y) / 5);
+    }
+    const cv::Mat ids = InstanceMap();
+    bgr.setTo(cv::Scalar(40, 40, 200), ids > 0);
+    return bgr;
+}
+
+void BM_PngEncodeColor(benchmark::State& state) {
+    const cv::Mat bgr = ColorFrame();
+    for (auto _ : state) benchmark::DoNotOptimize(EncodePng(bgr));
+}
+BENCHMARK(BM_PngEncodeColor);
+
+void BM_OpenCvPngLevel1Color(benchmark::State& state) {
+    const cv::Mat bgr = ColorFrame();
+    std::vector<uchar> out;
+    for (auto _ : state) cv::imencode(".png", bgr, out, {cv::IMWRITE_PNG_COMPRESSION, 1});
+}
+BENCHMARK(BM_OpenCvPngLevel1Color);
+
+void BM_PngEncodeInstances(benchmark::State& state) {
+    const cv::Mat ids = InstanceMap();
+    for (auto _ : state) benchmark::DoNotOptimize(EncodePng(ids));
+}
+BENCHMARK(BM_PngEncodeInstances);
+
+void BM_OpenCvPngLevel1Instances(benchmark::State& state) {
+    const cv::Mat ids = InstanceMap();
+    std::vector<uchar> out;
+    for (auto _ : state) cv::imencode(".png", ids, out, {cv::IMWRITE_PNG_COMPRESSION, 1});
+}
+BENCHMARK(BM_OpenCvPngLevel1Instances);
 
 }  // namespace
 }  // namespace berrysynth::exporters
