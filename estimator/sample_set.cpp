@@ -43,6 +43,11 @@ FrameSamples LoadFrame(const fs::path& dir, const exporters::FrameRecord& frame,
     cv::Mat depth_m;
     const cv::Mat instances =
         ReadImage(dir / frame.image.instances_file_name, cv::IMREAD_UNCHANGED, CV_16UC1);
+    if (rgbd && frame.image.depth_alignment != "aligned_to_color") {
+        ThrowBadInput((dir / frame.image.depth_file_name).string() +
+                      ": rgbd needs depth on the colour grid; render with sensor.depth_alignment: "
+                      "aligned_to_color");
+    }
     if (rgbd) {
         depth_m = DepthToMetres(
             ReadImage(dir / frame.image.depth_file_name, cv::IMREAD_UNCHANGED, CV_16UC1),

@@ -32,16 +32,44 @@ cv::Mat QuantiseDepth(const cv::Mat& depth_m, double unit_m) {
     return out;
 }
 
-Keypoint MakeKeypoint(const scene::CameraIntrinsics& camera, const Eigen::Vector3d& p_cam,
-                      int instance_id, const cv::Mat& instance_ids, const cv::Mat& depth_units,
-                      double depth_unit_m) {
-    const auto uv = camera.Project(p_cam);
-    if (!uv || !camera.InImage(*uv)) return {0, 0, 0};
+Keypoint MakeKeypoint(const ImageRecord& im, const Eigen::Vector3d& p_cam, int instance_id,
+                      const cv::Mat& instance_ids, const cv::Mat& depth_units) {
+    const auto uv = im.camera.Project(p_cam);
+    if (!uv || !im.camera.InImage(*uv)) return {0, 0, 0};
     const int x = static_cast<int>(std::lround(uv->x())), y = static_cast<int>(std::lround(uv->y()));
-    const double z = depth_units.at<uint16_t>(y, x) * depth_unit_m;
-    const bool visible = instance_ids.at<uint16_t>(y, x) == instance_id &&
-                         std::abs(z - p_cam.z()) <= kKeypointDepthToleranceM;
+    bool visible = instance_ids.at<uint16_t>(y, x) == instance_id;
+    if (visible) {
+        Eigen::Vector3d p = p_cam;
+        Eigen::Vector2d at = *uv;
+        if (im.depth_camera) {
+            p = FromRowMajor(im.color_from_depth).inverse() * p_cam;
+            const auto d = im.depth_camera->Project(p);
+            visible = d && im.depth_camera->InImage(*d);
+            if (visible) at = *d;
+        }
+        if (visible) {
+            const double z = depth_units.at<uint16_t>(static_cast<int>(std::lround(at.y())),
+                                                      static_cast<int>(std::lround(at.x()))) *
+                             im.depth_unit_m;
+            visible = std::abs(z - p.z()) <= kKeypointDepthToleranceM;
+        }
+    }
     return {uv->x(), uv->y(), visible ? 2 : 1};
+}
+
+std::array<double, 16> RowMajor(const Eigen::Isometry3d& t) {
+    std::array<double, 16> out{};
+    const Eigen::Matrix4d m = t.matrix();
+    for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) out[4 * r + c] = m(r, c);
+    }
+    return out;
+}
+
+Eigen::Isometry3d FromRowMajor(const std::array<double, 16>& m) {
+    Eigen::Isometry3d t;
+    t.matrix() = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>(m.data());
+    return t;
 }
 
 double AzimuthDeg(const Eigen::Vector3d& v) { return std::atan2(v.x(), -v.z()) * 180 / std::numbers::pi; }
@@ -66,9 +94,13 @@ FrameRecord Annotate(const scene::FrameDescription& frame, const renderer::Rende
     im.frame_index = frame.frame_index;
     im.seed = frame.seed;
     im.camera = frame.camera;
-    const Eigen::Matrix4d wfc = frame.world_from_camera.matrix();
-    for (int r = 0; r < 4; ++r) {
-        for (int c = 0; c < 4; ++c) im.world_from_camera[4 * r + c] = wfc(r, c);
+    im.world_from_camera = RowMajor(frame.world_from_camera);
+    if (frame.stereo_depth) {
+        im.depth_alignment = scene::DepthAlignmentName(frame.stereo_depth->alignment);
+        if (frame.stereo_depth->alignment == scene::DepthAlignment::kDepth) {
+            im.depth_camera = frame.stereo_depth->stream;
+            im.color_from_depth = RowMajor(frame.stereo_depth->camera.ColorFromDepth());
+        }
     }
 
     const Eigen::Isometry3d camera_from_world = frame.world_from_camera.inverse();
@@ -118,8 +150,8 @@ FrameRecord Annotate(const scene::FrameDescription& frame, const renderer::Rende
         f.labels = asset.fruit.labels;
         f.numbers = asset.fruit.numbers;
         a.fruit = f;
-        a.keypoints[0] = MakeKeypoint(frame.camera, stem_cam, inst.instance_id, rendered.instance_ids, depth_units, kDepthUnitM);
-        a.keypoints[1] = MakeKeypoint(frame.camera, tip_cam, inst.instance_id, rendered.instance_ids, depth_units, kDepthUnitM);
+        a.keypoints[0] = MakeKeypoint(im, stem_cam, inst.instance_id, rendered.instance_ids, depth_units);
+        a.keypoints[1] = MakeKeypoint(im, tip_cam, inst.instance_id, rendered.instance_ids, depth_units);
         record.annotations.push_back(std::move(a));
     }
     return record;

@@ -17,11 +17,18 @@ inline constexpr double kKeypointDepthToleranceM = 0.005;
 // Depth in metres (0 = none) to the 16-bit file encoding (0 = none, saturates at 65535 units).
 cv::Mat QuantiseDepth(const cv::Mat& depth_m, double unit_m);
 
-// The COCO keypoint of a camera-frame point: its projection and visibility flag, judged on the
-// written instance map and depth (DATASET.md). Used by the annotator and the validator alike.
-Keypoint MakeKeypoint(const scene::CameraIntrinsics& camera, const Eigen::Vector3d& p_cam,
-                      int instance_id, const cv::Mat& instance_ids, const cv::Mat& depth_units,
-                      double depth_unit_m);
+// The COCO keypoint of a colour-camera-frame point: its projection with im.camera (distortion
+// included) and its visibility flag, judged on the written instance map and depth (DATASET.md):
+// visible when the instance map shows the fruit at the keypoint's pixel and the depth there lies
+// within kKeypointDepthToleranceM of the point's z. With a raw depth stream (im.depth_camera)
+// the depth is read where the point projects into the depth image, against its z in the depth
+// imager's frame. Used by the annotator and the validator alike.
+Keypoint MakeKeypoint(const ImageRecord& im, const Eigen::Vector3d& p_cam, int instance_id,
+                      const cv::Mat& instance_ids, const cv::Mat& depth_units);
+
+// A row-major 4x4 transform (DATASET.md) and back.
+std::array<double, 16> RowMajor(const Eigen::Isometry3d& t);
+Eigen::Isometry3d FromRowMajor(const std::array<double, 16>& m);
 
 // DATASET.md's state-space angles of a camera-frame unit vector, in degrees.
 double AzimuthDeg(const Eigen::Vector3d& v);

@@ -82,7 +82,7 @@ Json CameraToJson(const scene::CameraIntrinsics& k) {
 }
 
 Json ImageToJson(const ImageRecord& im) {
-    return Json{{"id", im.id},
+    Json j{{"id", im.id},
                 {"file_name", im.file_name},
                 {"width", im.width},
                 {"height", im.height},
@@ -94,6 +94,15 @@ Json ImageToJson(const ImageRecord& im) {
                 {"seed", im.seed},
                 {"camera", CameraToJson(im.camera)},
                 {"world_from_camera", Array(im.world_from_camera)}};
+    j["depth_alignment"] = im.depth_alignment;
+    if (im.depth_camera) {
+        Json k = CameraToJson(*im.depth_camera);
+        k["width"] = im.depth_camera->width;
+        k["height"] = im.depth_camera->height;
+        j["depth_camera"] = k;
+        j["color_from_depth"] = Array(im.color_from_depth);
+    }
+    return j;
 }
 
 Json AnnotationToJson(const AnnotationRecord& a) {
@@ -164,6 +173,13 @@ ImageRecord ImageFromJson(const In& in) {
     im.seed = in.Get<uint64_t>("seed");
     im.camera = CameraFromJson(in.Sub("camera"), im.width, im.height);
     im.world_from_camera = in.Fixed<16>("world_from_camera");
+    // Absent from datasets written before the key existed: their depth was on the colour grid.
+    if (in.Has("depth_alignment")) im.depth_alignment = in.Get<std::string>("depth_alignment");
+    if (in.Has("depth_camera")) {
+        const In k = in.Sub("depth_camera");
+        im.depth_camera = CameraFromJson(k, k.Get<int>("width"), k.Get<int>("height"));
+        im.color_from_depth = in.Fixed<16>("color_from_depth");
+    }
     return im;
 }
 

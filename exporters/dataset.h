@@ -65,6 +65,11 @@ struct ImageRecord {
     uint64_t seed = 0;
     scene::CameraIntrinsics camera;
     std::array<double, 16> world_from_camera{};  // row-major
+    // "aligned_to_color": the depth image shares the colour camera's pixel grid; "depth": it is
+    // the depth imager's own stream, described by depth_camera and color_from_depth (row-major).
+    std::string depth_alignment = "aligned_to_color";
+    std::optional<scene::CameraIntrinsics> depth_camera;
+    std::array<double, 16> color_from_depth{};
     bool operator==(const ImageRecord&) const = default;
 };
 

@@ -105,7 +105,8 @@ void Box(cv::Mat& panel, const std::array<int, 4>& box, double scale, const cv::
     cv::rectangle(panel, a, b, color, thickness, cv::LINE_AA, kShift);
 }
 
-cv::Mat Load(const fs::path& dir, const std::string& name, int type, const ImageRecord& im) {
+cv::Mat Load(const fs::path& dir, const std::string& name, int type, const ImageRecord& im,
+             const cv::Size& size) {
     const fs::path path = dir / name;
     if (!fs::is_regular_file(path))
         ThrowBadInput(path.string() + ": file is missing (image id " + std::to_string(im.id) + ")");
@@ -116,9 +117,9 @@ cv::Mat Load(const fs::path& dir, const std::string& name, int type, const Image
         ThrowBadInput(path.string() + ": expected pixel type " + cv::typeToString(type) +
                       ", found " + cv::typeToString(m.type()) + "; run berrysynth validate");
     }
-    if (m.cols != im.width || m.rows != im.height) {
-        ThrowBadInput(path.string() + ": expected " + std::to_string(im.width) + "x" +
-                      std::to_string(im.height) + ", found " + std::to_string(m.cols) + "x" +
+    if (m.size() != size) {
+        ThrowBadInput(path.string() + ": expected " + std::to_string(size.width) + "x" +
+                      std::to_string(size.height) + ", found " + std::to_string(m.cols) + "x" +
                       std::to_string(m.rows));
     }
     return m;
@@ -317,9 +318,13 @@ std::vector<int64_t> SpreadFrames(const Dataset& dataset, int count) {
 cv::Mat RenderPreviewRow(const fs::path& dir, const FrameRecord& frame, int panel_width) {
     BERRYSYNTH_CHECK(panel_width >= 64);
     const ImageRecord& im = frame.image;
-    const cv::Mat rgb = Load(dir, im.file_name, CV_8UC3, im);
-    const cv::Mat depth = Load(dir, im.depth_file_name, CV_16UC1, im);
-    const cv::Mat ids = Load(dir, im.instances_file_name, CV_16UC1, im);
+    const cv::Size size(im.width, im.height);
+    const cv::Mat rgb = Load(dir, im.file_name, CV_8UC3, im, size);
+    // A raw depth stream (depth_alignment: depth) has its own size; its panel is stretched to
+    // the colour panel's.
+    const cv::Mat depth = Load(dir, im.depth_file_name, CV_16UC1, im,
+                               im.depth_camera ? cv::Size(im.depth_camera->width, im.depth_camera->height) : size);
+    const cv::Mat ids = Load(dir, im.instances_file_name, CV_16UC1, im, size);
     const double scale = static_cast<double>(panel_width) / im.width;
     const cv::Size panel_size(panel_width,
                               std::max(1, static_cast<int>(std::lround(im.height * scale))));

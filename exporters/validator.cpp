@@ -71,9 +71,14 @@ public:
     void Run() {
         const ImageRecord& im = frame_.image;
         if (im.id != im.frame_index + 1) Report(im.file_name, im.id, "image id", "frame_index + 1 = " + std::to_string(im.frame_index + 1), std::to_string(im.id));
-        CheckRgb(im.file_name);
-        const cv::Mat depth = Load(im.depth_file_name, CV_16UC1);
-        const cv::Mat ids = Load(im.instances_file_name, CV_16UC1);
+        const bool raw_depth = im.depth_alignment == "depth";
+        if (!raw_depth && im.depth_alignment != "aligned_to_color") Report("annotations.json", im.id, "depth_alignment", "aligned_to_color or depth", im.depth_alignment);
+        if (raw_depth != im.depth_camera.has_value()) Report("annotations.json", im.id, "depth_camera", raw_depth ? "present with depth_alignment depth" : "absent unless depth_alignment is depth", raw_depth ? "absent" : "present");
+        const cv::Size size(im.width, im.height);
+        CheckRgb(im.file_name, size);
+        // A raw depth stream has the depth imager's own size.
+        const cv::Mat depth = Load(im.depth_file_name, CV_16UC1, im.depth_camera ? cv::Size(im.depth_camera->width, im.depth_camera->height) : size);
+        const cv::Mat ids = Load(im.instances_file_name, CV_16UC1, size);
         if (ids.empty()) return;
         const std::vector<int64_t> id_pixels = CountIds(ids);
         for (const AnnotationRecord& a : frame_.annotations) CheckAnnotation(a, ids, id_pixels, depth);
@@ -87,9 +92,9 @@ private:
 
     // No label depends on the colours, so a PNG is checked from its header and trailer rather
     // than decoded (decoding was a third of the validator's time); JPEG is decoded.
-    void CheckRgb(const std::string& name) {
+    void CheckRgb(const std::string& name, const cv::Size& size) {
         if (!name.ends_with(".png")) {
-            Load(name, CV_8UC3);
+            Load(name, CV_8UC3, size);
             return;
         }
         std::ifstream in(dir_ / name, std::ios::binary);
@@ -116,12 +121,12 @@ private:
         const int type = CV_MAKETYPE(bit_depth == 16 ? CV_16U : CV_8U, channels);
         if (type != CV_8UC3) {
             Report(name, frame_.image.id, "pixel type", cv::typeToString(CV_8UC3), cv::typeToString(type) + " (wrong bit depth or channel count)");
-        } else if (found != cv::Size(frame_.image.width, frame_.image.height)) {
-            Report(name, frame_.image.id, "size", std::to_string(frame_.image.width) + "x" + std::to_string(frame_.image.height), std::to_string(found.width) + "x" + std::to_string(found.height));
+        } else if (found != size) {
+            Report(name, frame_.image.id, "size", std::to_string(size.width) + "x" + std::to_string(size.height), std::to_string(found.width) + "x" + std::to_string(found.height));
         }
     }
 
-    cv::Mat Load(const std::string& name, int type) {
+    cv::Mat Load(const std::string& name, int type, const cv::Size& size) {
         const fs::path path = dir_ / name;
         if (!fs::is_regular_file(path)) {
             Report(name, frame_.image.id, "file is missing");
@@ -136,8 +141,8 @@ private:
             Report(name, frame_.image.id, "pixel type", cv::typeToString(type), cv::typeToString(m.type()) + " (wrong bit depth or channel count)");
             return {};
         }
-        if (m.cols != frame_.image.width || m.rows != frame_.image.height) {
-            Report(name, frame_.image.id, "size", std::to_string(frame_.image.width) + "x" + std::to_string(frame_.image.height), std::to_string(m.cols) + "x" + std::to_string(m.rows));
+        if (m.size() != size) {
+            Report(name, frame_.image.id, "size", std::to_string(size.width) + "x" + std::to_string(size.height), std::to_string(m.cols) + "x" + std::to_string(m.rows));
             return {};
         }
         return m;
@@ -193,8 +198,8 @@ private:
         Near(a.id, "azimuth_deg", Eigen::VectorXd::Constant(1, AzimuthDeg(v)), Eigen::VectorXd::Constant(1, f.azimuth_deg), 1e-6);
         Near(a.id, "elevation_deg", Eigen::VectorXd::Constant(1, ElevationDeg(v)), Eigen::VectorXd::Constant(1, f.elevation_deg), 1e-6);
         if (!depth.empty()) {
-            const Keypoint expected[2] = {MakeKeypoint(im.camera, stem, a.instance_id, ids, depth, im.depth_unit_m),
-                                          MakeKeypoint(im.camera, tip, a.instance_id, ids, depth, im.depth_unit_m)};
+            const Keypoint expected[2] = {MakeKeypoint(im, stem, a.instance_id, ids, depth),
+                                          MakeKeypoint(im, tip, a.instance_id, ids, depth)};
             for (int k = 0; k < 2; ++k) {
                 const Keypoint& found = a.keypoints[k];
                 const std::string name = k == 0 ? "stem" : "tip";
@@ -205,7 +210,7 @@ private:
             }
             // Modelled stereo depth has flying pixels and noise by design: only ideal depth must
             // lie exactly on the fruit.
-            if (im.depth_model == "ideal") CheckDepthOnFruit(a, ids, depth);
+            if (im.depth_model == "ideal" && !im.depth_camera) CheckDepthOnFruit(a, ids, depth);
         }
     }
 

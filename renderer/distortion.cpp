@@ -3,10 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <memory>
 
 #include "renderer/ray_caster.h"
-#include "renderer/renderer.h"
 #include "scene/error.h"
 
 namespace berrysynth::renderer {
@@ -256,25 +254,6 @@ std::vector<Silhouette> DistortionResampler::FruitSilhouettes(
         }
         out.push_back(s);
     }
-    return out;
-}
-
-RenderedFrame RenderDistorted(Renderer& renderer, RayCaster& caster,
-                              const scene::FrameDescription& frame) {
-    if (!HasDistortion(frame.camera)) return renderer.Render(frame);
-    // The maps cost far more than a frame's resampling; a dataset has one camera per thread.
-    thread_local std::unique_ptr<DistortionResampler> cached;
-    const auto same_lens = [](const scene::CameraIntrinsics& a, const scene::CameraIntrinsics& b) {
-        return SameCamera(a, b) && a.distortion == b.distortion && a.coeffs == b.coeffs;
-    };
-    if (!cached || !same_lens(cached->distorted(), frame.camera)) {
-        cached = std::make_unique<DistortionResampler>(frame.camera);
-    }
-    const DistortionResampler& lens = *cached;
-    scene::FrameDescription pinhole_frame = frame;
-    pinhole_frame.camera = lens.pinhole();
-    RenderedFrame out = lens.Apply(renderer.Render(pinhole_frame));
-    out.silhouettes = lens.FruitSilhouettes(caster, pinhole_frame);
     return out;
 }
 

@@ -11,15 +11,14 @@
 // A keypoint therefore lands where CameraIntrinsics::Project (distortion applied) puts it, and
 // instances/*.png, masks and boxes all come from the resampled id map.
 //
-// Usage, once per camera (the maps are the expensive part) and then per frame:
+// Renderer::Render does this for every camera with distortion, once per camera for the maps
+// (the expensive part) and then per frame:
 //
 //   const DistortionResampler lens(spec_camera);               // spec_camera has distortion
 //   FrameDescription pinhole_frame = frame;                    // frame.camera == spec_camera
 //   pinhole_frame.camera = lens.pinhole();
-//   RenderedFrame out = lens.Apply(renderer.Render(pinhole_frame));
+//   RenderedFrame out = lens.Apply(<pinhole_frame rendered>);
 //   out.silhouettes = lens.FruitSilhouettes(ray_caster, pinhole_frame);
-//
-// or RenderDistorted(renderer, ray_caster, frame), which does exactly that.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -31,7 +30,6 @@
 
 namespace berrysynth::renderer {
 
-class Renderer;
 class RayCaster;
 
 // True when the camera's model changes any pixel (a model with all-zero coefficients does not).
@@ -76,12 +74,5 @@ class DistortionResampler {
     cv::Mat map_;      // CV_32FC2, distorted size: pinhole position of each output pixel
     cv::Mat nearest_;  // CV_32S, distorted size: row-major index of the nearest pinhole pixel
 };
-
-// One call for a frame whose camera may have distortion: renders CoveringPinhole(frame.camera)
-// and resamples, or renders frame as it is when it has none. The maps of the last camera are
-// kept per thread (about 0.4 s to build for 1280x720 on one core), so a run with one camera
-// builds them once per thread.
-RenderedFrame RenderDistorted(Renderer& renderer, RayCaster& caster,
-                              const scene::FrameDescription& frame);
 
 }  // namespace berrysynth::renderer

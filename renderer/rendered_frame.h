@@ -23,16 +23,20 @@ struct StageTimes {
     double raster_ms = 0;       // OSMesa colour and depth, mesh uploads included
     double ray_cast_ms = 0;     // primary rays: instance ids and depth
     double silhouettes_ms = 0;  // per-fruit unoccluded silhouettes
-    double sensor_ms = 0;       // the stereo depth model
+    double sensor_ms = 0;       // lens distortion resampling; the stereo depth model with its
+                                // depth-imager render and the alignment to the colour grid
     double annotate_ms = 0;     // masks, RLE, labels
     double encode_ms = 0;       // PNG / JPEG encoding
     double write_ms = 0;        // files and the frame's journal record
     int64_t triangles = 0;      // drawn: the triangles of all the frame's instances
+    double rss_mib = 0;         // the process's resident memory once the frame was committed
 };
 
 struct RenderedFrame {
     cv::Mat color_bgr;      // CV_8UC3, sRGB, OpenCV's BGR order (what imwrite expects)
-    cv::Mat depth_m;        // CV_32F, z along the optical axis from the ray cast; 0 = nothing
+    cv::Mat depth_m;        // CV_32F, z along the optical axis, 0 = nothing: the ray cast, or
+                            // the stereo model's (on the depth stream's own grid when the
+                            // frame asks for depth_alignment: depth)
     cv::Mat instance_ids;   // CV_16U, from the ray cast; 0 = nothing
     cv::Mat raster_depth_m; // CV_32F, z from the raster pass (the RGB's own depth); 0 = nothing
     std::vector<Silhouette> silhouettes;  // one per fruit instance, in instance order

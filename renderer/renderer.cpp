@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "renderer/depth_align.h"
+#include "renderer/distortion.h"
 #include "renderer/gl_context.h"
 #include "renderer/rasterizer.h"
 #include "renderer/ray_caster.h"
@@ -30,23 +32,65 @@ Renderer::~Renderer() = default;
 
 RenderedFrame Renderer::Render(const scene::FrameDescription& frame) {
     BERRYSYNTH_CHECK(frame.camera.width > 0 && frame.camera.height > 0);
+    RenderedFrame out = HasDistortion(frame.camera) ? RenderThroughLens(frame) : RenderPinhole(frame);
+    if (frame.stereo_depth) Timed(out.times.sensor_ms, [&] { out.depth_m = MeasureStereoDepth(frame); });
+    return out;
+}
+
+RenderedFrame Renderer::RenderPinhole(const scene::FrameDescription& frame) {
     RenderedFrame out;
     StageTimes& t = out.times;
     Timed(t.raster_ms, [&] { rasterizer_->Draw(frame, out.color_bgr, out.raster_depth_m); });
     Timed(t.ray_cast_ms, [&] { ray_caster_->Cast(frame, out.instance_ids, out.depth_m); });
     t.bvh_ms = ray_caster_->last_build_ms();
     t.ray_cast_ms -= t.bvh_ms;
-    if (frame.stereo_depth) {
-        // The depth is modelled as the colour imager's own stereo pair (an aligned stream): the
-        // depth-colour offset of the unit is not applied yet.
-        Timed(t.sensor_ms, [&] {
-            out.depth_m = SimulateStereoDepth(*ray_caster_, frame, out.depth_m, out.color_bgr,
-                                              StereoDepthParams::ForRealSense(*frame.stereo_depth, frame.camera), frame.seed)
-                              .depth_m;
-        });
-    }
     Timed(t.silhouettes_ms, [&] { out.silhouettes = ray_caster_->FruitSilhouettes(frame); });
     return out;
+}
+
+RenderedFrame Renderer::RenderThroughLens(const scene::FrameDescription& frame) {
+    StageTimes t;
+    Timed(t.sensor_ms, [&] {
+        const auto same_lens = [](const scene::CameraIntrinsics& a, const scene::CameraIntrinsics& b) {
+            return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy && a.cx == b.cx &&
+                   a.cy == b.cy && a.distortion == b.distortion && a.coeffs == b.coeffs;
+        };
+        if (!lens_ || !same_lens(lens_->distorted(), frame.camera)) {
+            lens_ = std::make_unique<DistortionResampler>(frame.camera);
+        }
+    });
+    scene::FrameDescription pinhole_frame = frame;
+    pinhole_frame.camera = lens_->pinhole();
+    RenderedFrame pinhole;
+    Timed(t.raster_ms, [&] { rasterizer_->Draw(pinhole_frame, pinhole.color_bgr, pinhole.raster_depth_m); });
+    Timed(t.ray_cast_ms, [&] { ray_caster_->Cast(pinhole_frame, pinhole.instance_ids, pinhole.depth_m); });
+    t.bvh_ms = ray_caster_->last_build_ms();
+    t.ray_cast_ms -= t.bvh_ms;
+    RenderedFrame out;
+    Timed(t.sensor_ms, [&] { out = lens_->Apply(pinhole); });
+    Timed(t.silhouettes_ms, [&] { out.silhouettes = lens_->FruitSilhouettes(*ray_caster_, pinhole_frame); });
+    out.times = t;
+    return out;
+}
+
+cv::Mat Renderer::MeasureStereoDepth(const scene::FrameDescription& frame) {
+    const scene::FrameDescription::StereoDepth& s = *frame.stereo_depth;
+    BERRYSYNTH_CHECK(!HasDistortion(s.stream));  // rectified, as every D4xx depth stream
+    const Eigen::Isometry3d color_from_depth = s.camera.ColorFromDepth();
+    scene::FrameDescription depth_frame = frame;
+    depth_frame.camera = s.stream;
+    depth_frame.world_from_camera = frame.world_from_camera * color_from_depth;
+    depth_frame.stereo_depth.reset();
+    // The raster image from the left imager stands in for its IR image (dark and specular
+    // dropout, renderer/stereo_depth.h).
+    cv::Mat left_bgr, left_raster_depth, left_ids, left_depth;
+    rasterizer_->Draw(depth_frame, left_bgr, left_raster_depth);
+    ray_caster_->Cast(depth_frame, left_ids, left_depth);
+    const cv::Mat measured = SimulateStereoDepth(*ray_caster_, depth_frame, left_depth, left_bgr,
+                                                 StereoDepthParams::ForRealSense(s.camera, s.stream), frame.seed)
+                                 .depth_m;
+    if (s.alignment == scene::DepthAlignment::kDepth) return measured;
+    return AlignDepthToColor(measured, s.stream, frame.camera, color_from_depth);
 }
 
 }  // namespace berrysynth::renderer

@@ -1,5 +1,9 @@
 // Renders a frame description into pixel-aligned buffers: raster colour (OSMesa) and the
-// ray-cast instance map and depth (Embree) from the same camera.
+// ray-cast instance map and depth (Embree) from the same camera. A camera with lens distortion
+// is rendered through renderer/distortion.h (a covering pinhole, then resampled); a frame with
+// stereo_depth gets its depth measured from the depth imager's pose by renderer/stereo_depth.h
+// and, unless the frame asks for the raw depth stream, aligned to the colour grid
+// (renderer/depth_align.h).
 #pragma once
 
 #include <memory>
@@ -12,6 +16,7 @@ namespace berrysynth::renderer {
 class GlContext;
 class Rasterizer;
 class RayCaster;
+class DistortionResampler;
 
 class Renderer {
 public:
@@ -24,9 +29,17 @@ public:
     RenderedFrame Render(const scene::FrameDescription& frame);
 
 private:
+    RenderedFrame RenderPinhole(const scene::FrameDescription& frame);
+    RenderedFrame RenderThroughLens(const scene::FrameDescription& frame);
+    // The depth image of a frame with stereo_depth: on the colour grid, or the depth stream's.
+    cv::Mat MeasureStereoDepth(const scene::FrameDescription& frame);
+
     std::unique_ptr<GlContext> context_;
     std::unique_ptr<Rasterizer> rasterizer_;
     std::unique_ptr<RayCaster> ray_caster_;
+    // The last distorted camera's resampling maps (far dearer to build than to apply; a run has
+    // one camera per thread, and one Renderer per thread).
+    std::unique_ptr<DistortionResampler> lens_;
 };
 
 }  // namespace berrysynth::renderer

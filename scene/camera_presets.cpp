@@ -342,6 +342,10 @@ std::string RealSenseStreamName(RealSenseStream stream) {
     return stream == RealSenseStream::kColor ? "color" : "depth";
 }
 
+std::string DepthAlignmentName(DepthAlignment alignment) {
+    return alignment == DepthAlignment::kAlignedToColor ? "aligned_to_color" : "depth";
+}
+
 Eigen::Isometry3d RealSenseCamera::DepthFromColor() const {
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
     t.translation() = color_in_depth_m;

@@ -45,6 +45,12 @@ struct RealSenseCamera {
     double MinZM(double fx_px) const { return fx_px * baseline_m / disparity_search_px; }
 };
 
+// How the depth image is delivered (spec sensor.depth_alignment): reprojected into the colour
+// stream's pixel grid (librealsense's rs2::align to colour, what users usually record) or as
+// the depth imager's own stream.
+enum class DepthAlignment { kAlignedToColor, kDepth };
+std::string DepthAlignmentName(DepthAlignment alignment);  // "aligned_to_color", "depth"
+
 // One camera with both streams chosen.
 struct RealSensePreset {
     RealSenseCamera camera;

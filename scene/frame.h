@@ -39,8 +39,14 @@ struct FrameDescription {
     Eigen::Vector3f ambient_ground{0, 0, 0};
     std::vector<Light> lights;
     std::vector<Instance> instances;
-    // Set when the depth goes through the RealSense stereo model (sensor.depth_noise).
-    std::optional<RealSenseCamera> stereo_depth;
+    // Set when the depth goes through the RealSense stereo model (sensor.depth_noise): the depth
+    // is then measured from the depth imager's pose, world_from_camera * ColorFromDepth().
+    struct StereoDepth {
+        RealSenseCamera camera;     // baseline, colour-depth offset
+        CameraIntrinsics stream;    // the depth stream's intrinsics (rectified, no distortion)
+        DepthAlignment alignment = DepthAlignment::kAlignedToColor;
+    };
+    std::optional<StereoDepth> stereo_depth;
 };
 
 // The OpenCV camera (x right, y down, z forward) at `eye` looking at `target` with `up` up.

@@ -157,7 +157,10 @@ FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, 
     Rng rng(f.seed);
 
     f.camera = spec.camera.intrinsics;
-    if (spec.sensor.realsense_depth) f.stereo_depth = spec.camera.realsense;
+    if (spec.sensor.realsense_depth) {
+        f.stereo_depth = FrameDescription::StereoDepth{spec.camera.realsense->camera, spec.camera.realsense->depth,
+                                                       spec.sensor.depth_alignment};
+    }
     f.world_from_camera = SampleCamera(spec.camera, rng);
     const Eigen::Matrix3d camera_from_world = f.world_from_camera.linear().transpose();
 

@@ -37,7 +37,7 @@ struct OrbitSpec {
 
 struct CameraSpec {
     CameraIntrinsics intrinsics;
-    std::optional<RealSenseCamera> realsense;  // set by `preset`: the stereo facts of the unit
+    std::optional<RealSensePreset> realsense;  // set by `preset`: the unit and its depth stream
     std::optional<LookAtSpec> look_at;  // exactly one of look_at and orbit
     std::optional<OrbitSpec> orbit;
     FileLoc loc;
@@ -136,7 +136,10 @@ struct SensorSpec {
     // `realsense`: the stereo depth model of renderer/stereo_depth.h (needs camera.preset);
     // `none`: ideal depth, as the paper rendered it.
     bool realsense_depth = false;
-    FileLoc loc;
+    // Where the depth image's pixels lie (only `realsense` has a choice: ideal depth is always
+    // rendered on the colour grid).
+    DepthAlignment depth_alignment = DepthAlignment::kAlignedToColor;
+    FileLoc loc, alignment_loc;
 };
 
 struct OutputSpec {

@@ -305,7 +305,7 @@ CameraSpec ReadCamera(const Reader& r, const YAML::Node& node) {
             r.Fail(preset, "unknown RealSense preset " + name + " " + std::to_string(width) + "x" + std::to_string(height) + " (cameras: " + JoinKeys(RealSenseCameraNames()) + "; sizes: " + sizes + ")");
         }
         c.intrinsics = found->color;
-        c.realsense = found->camera;
+        c.realsense = *found;
     } else {
         c.intrinsics = ReadIntrinsics(r, Required(r, node, "intrinsics", "camera (or give 'preset')"));
         if (const auto problem = IntrinsicsProblem(c.intrinsics)) r.Fail(node["intrinsics"], *problem);
@@ -696,12 +696,18 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
         }
     }
     if (const YAML::Node sensor = root["sensor"]) {
-        r.ExpectMap(sensor, "sensor", {"depth_noise"});
+        r.ExpectMap(sensor, "sensor", {"depth_noise", "depth_alignment"});
         spec.sensor.loc = r.Loc(sensor);
         if (const YAML::Node noise = sensor["depth_noise"]) {
             const std::string v = r.String(noise, "sensor.depth_noise");
             if (v != "none" && v != "realsense") r.Fail(noise, "sensor.depth_noise must be none or realsense");
             spec.sensor.realsense_depth = v == "realsense";
+        }
+        if (const YAML::Node align = sensor["depth_alignment"]) {
+            const std::string v = r.String(align, "sensor.depth_alignment");
+            if (v != "aligned_to_color" && v != "depth") r.Fail(align, "sensor.depth_alignment must be aligned_to_color or depth");
+            spec.sensor.depth_alignment = v == "depth" ? DepthAlignment::kDepth : DepthAlignment::kAlignedToColor;
+            spec.sensor.alignment_loc = r.Loc(align);
         }
     }
     double plants = 0;
@@ -711,6 +717,9 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
     }
         if (spec.sensor.realsense_depth && !spec.camera.realsense) {
         ThrowAt(spec.sensor.loc, "sensor.depth_noise: realsense needs camera.preset (the stereo baseline comes from the camera model)");
+    }
+    if (spec.sensor.depth_alignment == DepthAlignment::kDepth && !spec.sensor.realsense_depth) {
+        ThrowAt(spec.sensor.alignment_loc, "sensor.depth_alignment: depth needs sensor.depth_noise: realsense (ideal depth has no depth imager of its own: it is rendered on the colour grid)");
     }
     if (const YAML::Node out = root["output"]) {
         r.ExpectMap(out, "output", {"image_format", "jpeg_quality"});

@@ -8,7 +8,6 @@
 #include <map>
 #include <set>
 
-#include "renderer/ray_caster.h"
 #include "renderer/renderer.h"
 #include "scene/camera_presets.h"
 #include "tests/renderer/test_scenes.h"
@@ -104,12 +103,11 @@ void WritePpm(const std::filesystem::path& file, const cv::Mat& bgr) {
 
 TEST(DistortionTest, ProjectedKeypointsLandOnTheirPixels) {
     Renderer renderer(2);
-    RayCaster caster(2);
     for (const scene::CameraIntrinsics& camera : {Barrel(), D435ColorWithLens()}) {
         SCOPED_TRACE(camera.name);
         std::vector<Eigen::Vector3d> centres;
         const scene::FrameDescription frame = GridOfBerries(camera, &centres);
-        const RenderedFrame out = RenderDistorted(renderer, caster, frame);
+        const RenderedFrame out = renderer.Render(frame);
         ASSERT_EQ(out.instance_ids.cols, camera.width);
         ASSERT_EQ(out.instance_ids.rows, camera.height);
         const auto blobs = Centroids(out.instance_ids);
@@ -186,7 +184,6 @@ TEST(DistortionTest, IdsAndDepthAreNeverInterpolated) {
 
 TEST(DistortionTest, ZeroCoefficientsChangeNothing) {
     Renderer renderer(2);
-    RayCaster caster(2);
     scene::CameraIntrinsics camera =
         *scene::FindRealSenseIntrinsics("d435", scene::RealSenseStream::kColor, 640, 480);
     EXPECT_FALSE(HasDistortion(camera));
@@ -197,7 +194,7 @@ TEST(DistortionTest, ZeroCoefficientsChangeNothing) {
     EXPECT_EQ(covering.distortion, scene::DistortionModel::kNone);
     std::vector<Eigen::Vector3d> centres;
     const scene::FrameDescription frame = GridOfBerries(camera, &centres);
-    const RenderedFrame a = RenderDistorted(renderer, caster, frame);
+    const RenderedFrame a = renderer.Render(frame);
     const RenderedFrame b = DistortionResampler(camera).Apply(renderer.Render(frame));
     EXPECT_EQ(cv::norm(a.color_bgr, b.color_bgr, cv::NORM_INF), 0);
     EXPECT_EQ(cv::norm(a.instance_ids, b.instance_ids, cv::NORM_INF), 0);
@@ -207,7 +204,6 @@ TEST(DistortionTest, ZeroCoefficientsChangeNothing) {
 
 TEST(DistortionTest, SilhouettesMatchTheDistortedIdMap) {
     Renderer renderer(2);
-    RayCaster caster(2);
     const scene::CameraIntrinsics camera = Barrel();
     std::vector<Eigen::Vector3d> centres;
     scene::FrameDescription frame = GridOfBerries(camera, &centres);
@@ -215,7 +211,7 @@ TEST(DistortionTest, SilhouettesMatchTheDistortedIdMap) {
     frame.instances.push_back(
         At(SphereAsset(0.01, 24, 32, 99), centres[12] * 0.8 + Eigen::Vector3d(0.008, 0, 0), 99));
     frame.instances.back().category = scene::Category::kGround;
-    const RenderedFrame out = RenderDistorted(renderer, caster, frame);
+    const RenderedFrame out = renderer.Render(frame);
     ASSERT_EQ(out.silhouettes.size(), centres.size());
     const auto blobs = Centroids(out.instance_ids);
     for (const Silhouette& s : out.silhouettes) {
@@ -246,14 +242,13 @@ TEST(DistortionTest, Pictures) {
     const char* dir = std::getenv("BERRYSYNTH_CAMERA_PICS");
     if (dir == nullptr) GTEST_SKIP() << "set BERRYSYNTH_CAMERA_PICS to a folder to get pictures";
     Renderer renderer(2);
-    RayCaster caster(2);
     const scene::CameraIntrinsics camera = Barrel();
     std::vector<Eigen::Vector3d> centres;
     scene::FrameDescription frame = GridOfBerries(camera, &centres);
     for (auto& inst : frame.instances) {
         inst.asset = SphereAsset(0.02, 24, 32, inst.instance_id);
     }
-    const RenderedFrame distorted = RenderDistorted(renderer, caster, frame);
+    const RenderedFrame distorted = renderer.Render(frame);
     scene::FrameDescription pinhole_frame = frame;
     pinhole_frame.camera.distortion = scene::DistortionModel::kNone;
     const RenderedFrame pinhole = renderer.Render(pinhole_frame);
