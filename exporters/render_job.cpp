@@ -1,11 +1,14 @@
 #include "exporters/render_job.h"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
 #include <ctime>
 #include <deque>
 #include <exception>
+#include <fstream>
 #include <thread>
 
 #include "exporters/bop_writer.h"
@@ -28,6 +31,13 @@ std::string DateCreated() {
 
 double Seconds(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+double ResidentMib() {
+    std::ifstream statm("/proc/self/statm");
+    long pages = 0, resident = 0;
+    statm >> pages >> resident;
+    return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
 // A bounded hand-off from the rendering thread to the writing threads.
@@ -81,6 +91,7 @@ private:
                 if (times_) {
                     renderer::StageTimes t = item.second.times;
                     t.annotate_ms = w.annotate_ms, t.encode_ms = w.encode_ms, t.write_ms = w.write_ms;
+                    t.rss_mib = ResidentMib();
                     std::lock_guard lock(mutex_);
                     times_->push_back(t);
                 }
@@ -126,6 +137,9 @@ RenderSummary RunRender(const RenderOptions& options) {
     const int64_t end = options.only_frame ? first + 1 : spec.frames * (options.shard_index + 1) / options.shard_count;
     const std::string resolved = scene::ResolvedSpecYaml(spec);
     if (options.bop) CheckBopCamera(spec.camera.intrinsics);
+    if (options.bop && spec.sensor.depth_alignment == scene::DepthAlignment::kDepth) {
+        ThrowBadInput("--format bop: sensor.depth_alignment: depth writes the depth imager's own stream, which BOP's one cam_K per image cannot describe; use aligned_to_color or drop bop from --format");
+    }
     // What only sampling finds (fruit that cannot be placed, exclude regions that leave nothing)
     // shows in the first frame; drawn before the writer exists, it leaves nothing in -o.
     if (first < end) {

@@ -333,7 +333,13 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
     const GLint normal_loc = loc("normal_camera_from_object");
     const GLint roughness_loc = loc("roughness");
     const GLint specular_loc = loc("specular");
-    for (const scene::Instance& inst : frame.instances) {
+    // Nearest first, so that the depth test rejects hidden fragments before they are shaded.
+    std::vector<const scene::Instance*> order;
+    for (const scene::Instance& inst : frame.instances) order.push_back(&inst);
+    const auto depth = [&](const scene::Instance* inst) { return (camera_from_world * inst->world_from_object.translation()).z(); };
+    std::sort(order.begin(), order.end(), [&](const auto* a, const auto* b) { return depth(a) < depth(b); });
+    for (const scene::Instance* instance : order) {
+        const scene::Instance& inst = *instance;
         const GpuMesh& m = r.Upload(*inst.asset);
         const Eigen::Isometry3d camera_from_object = camera_from_world * inst.world_from_object;
         const Eigen::Matrix4f mv = camera_from_object.matrix().cast<float>();

@@ -31,3 +31,6 @@ gtest_discover_tests(estimator_smoke_tests PROPERTIES LABELS integration DISCOVE
 # The Slurm recipe on a real local Slurm: label `slurm`, run by .ci/run after tools/test.
 add_test(NAME slurm_array_render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/slurm_test.sh $<TARGET_FILE:berrysynth>)
 set_tests_properties(slurm_array_render PROPERTIES LABELS slurm TIMEOUT 300 SKIP_RETURN_CODE 77)
+# Memory over a long run (label `slow`, not in tools/test): see the script.
+add_test(NAME soak_rss_10000_frames COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/soak_test.sh $<TARGET_FILE:berrysynth>)
+set_tests_properties(soak_rss_10000_frames PROPERTIES LABELS slow TIMEOUT 3600)

@@ -95,19 +95,23 @@ Command AddBenchCommand(CLI::App& app) {
                 triangles /= static_cast<double>(std::max<size_t>(1, times.size()));
                 const double fps = static_cast<double>(summary.frames_rendered) / std::max(summary.frames_s, 1e-9);
                 const double rss = PeakRssMib();
+                // Resident memory after frames 1, 10, 100, ...: flat once caches are warm (no leak).
+                nlohmann::ordered_json rss_after;
+                for (size_t n = 1; n <= times.size(); n *= 10) rss_after[std::to_string(n)] = times[n - 1].rss_mib;
                 if (args->json) {
                     nlohmann::ordered_json j = {{"spec", args->spec.string()}, {"frames", summary.frames_rendered},
                                                 {"threads", args->threads},    {"width", camera.width},
                                                 {"height", camera.height},     {"frames_per_s", fps},
                                                 {"setup_s", summary.setup_s},  {"stages_ms", stage_json},
-                                                {"peak_rss_mib", rss},         {"triangles", triangles}};
+                                                {"peak_rss_mib", rss},         {"rss_mib_after_frame", rss_after},
+                                                {"triangles", triangles}};
                     std::printf("%s\n", j.dump().c_str());
                     return 0;
                 }
                 std::printf("berrysynth bench: %s, %dx%d, %lld frames, %d threads\n", args->spec.string().c_str(), camera.width,
                             camera.height, static_cast<long long>(summary.frames_rendered), args->threads);
                 std::printf("  %.1f frames/s (setup %.1f s before the first frame, not counted)\n", fps, summary.setup_s);
-                std::printf("  %.0f triangles drawn per frame, peak RSS %.0f MiB\n", triangles, rss);
+                std::printf("  %.0f triangles drawn per frame, peak RSS %.0f MiB, resident after frame %s\n", triangles, rss, rss_after.dump().c_str());
                 std::printf("  %-12s %10s %10s\n", "stage", "median ms", "p90 ms");
                 for (const auto& [name, field] : stages) {
                     std::printf("  %-12s %10.2f %10.2f\n", name, stage_json[name]["median"].get<double>(), stage_json[name]["p90"].get<double>());

@@ -20,7 +20,7 @@ foliage:
   - count: 4
     position: [{uniform: [-0.2, 0.2]}, {uniform: [0.0, 0.1]}, 0]
     leaf_count: 16
-    lod: 0.5
+    lod: 0.35
     variants: 8
 fruit:
   - count: 20
@@ -28,7 +28,7 @@ fruit:
       shape: {choice: [conical, long_conical, globose, cordate, wedged]}
       width_m: {uniform: [0.024, 0.036]}
       ripeness: {uniform: [0.5, 1.0]}
-      lod: 0.3
+      lod: 0.2
       variants: 40
     position: on_plants
     orientation: {hanging: {spread_deg: 30}}
