@@ -140,9 +140,6 @@ RenderSummary RunRender(const RenderOptions& options) {
     if (options.bop && spec.sensor.depth_alignment == scene::DepthAlignment::kDepth) {
         ThrowBadInput("--format bop: sensor.depth_alignment: depth writes the depth imager's own stream, which BOP's one cam_K per image cannot describe; use aligned_to_color or drop bop from --format");
     }
-    if (options.bop && spec.sensor.depth_alignment == scene::DepthAlignment::kDepth) {
-        ThrowBadInput("--format bop: sensor.depth_alignment: depth writes the depth imager's own stream, which BOP's one cam_K per image cannot describe; use aligned_to_color or drop bop from --format");
-    }
     // What only sampling finds (fruit that cannot be placed, exclude regions that leave nothing)
     // shows in the first frame; drawn before the writer exists, it leaves nothing in -o.
     if (first < end) {
