@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <utility>
 
 namespace berrysynth::tools {
 
@@ -14,6 +15,13 @@ struct Command {
 };
 
 int DefaultThreads();
+
+// The commands of berrysynth-estimator (main.cpp), with their one-line descriptions.
+inline constexpr std::pair<const char*, const char*> kEstimatorCommands[] = {
+    {"train", "Train the stem-to-tip orientation estimator on a dataset"},
+    {"eval", "Evaluate an orientation model on a dataset"},
+    {"predict", "Stem-to-tip vectors for detected berries in one image"},
+};
 
 Command AddRenderCommand(CLI::App& app);
 Command AddValidateCommand(CLI::App& app);

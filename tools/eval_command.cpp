@@ -16,7 +16,7 @@ Command AddEvalCommand(CLI::App& app) {
         bool quiet = false;
     };
     auto args = std::make_shared<Args>();
-    CLI::App* sub = app.add_subcommand("eval", "Evaluate an orientation model on a dataset");
+    CLI::App* sub = app.add_subcommand(kEstimatorCommands[1].first, kEstimatorCommands[1].second);
     sub->add_option("model", args->model, "Model file from berrysynth train")->required();
     sub->add_option("dataset", args->dataset, "Dataset folder")->required();
     sub->add_option("-o,--out", args->out, "Folder for predictions.json, metrics.json and figures")

@@ -21,7 +21,7 @@ Command AddPredictCommand(CLI::App& app) {
     };
     auto args = std::make_shared<Args>();
     CLI::App* sub =
-        app.add_subcommand("predict", "Stem-to-tip vectors for detected berries in one image");
+        app.add_subcommand(kEstimatorCommands[2].first, kEstimatorCommands[2].second);
     sub->add_option("model", args->model, "Model file from berrysynth train")->required();
     sub->add_option("--rgb", args->rgb, "Colour image (8-bit, as the camera gives it)")->required();
     sub->add_option("--depth", args->depth,

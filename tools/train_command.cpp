@@ -24,7 +24,7 @@ Command AddTrainCommand(CLI::App& app) {
     };
     auto args = std::make_shared<Args>();
     CLI::App* sub =
-        app.add_subcommand("train", "Train the stem-to-tip orientation estimator on a dataset");
+        app.add_subcommand(kEstimatorCommands[0].first, kEstimatorCommands[0].second);
     sub->add_option("dataset", args->dataset,
                     "Dataset folder (annotations.json, rgb/, depth/, instances/)")
         ->required();
