@@ -13,6 +13,10 @@
 namespace berrysynth::scene {
 namespace {
 
+// The internal check assimp failed on this thread during LoadMesh (set by aiAssertViolation
+// below): ReadFile and ApplyPostProcessing swallow the exception it throws and return no scene.
+thread_local std::string failed_assimp_check;
+
 // Colours in mesh files are sRGB by convention; the renderer shades in linear RGB.
 Eigen::Vector3f Linear(float r, float g, float b) { return SrgbToLinear(Eigen::Vector3f(r, g, b)); }
 
@@ -25,6 +29,21 @@ Eigen::Vector3f MaterialColor(const aiScene* scene, const aiMesh* mesh) {
 }
 
 }  // namespace
+}  // namespace berrysynth::scene
+
+// Debian builds assimp with ASSIMP_BUILD_DEBUG, so its internal checks (ai_assert) stay on and
+// abort the process; malformed files reach them (a binary PLY with a mistyped property fails
+// "numOut != pMesh->mNumFaces" in TriangulateProcess). libassimp exports this function and
+// calls it through the PLT, so this definition replaces its own: the throw leaves the failed
+// step, assimp returns no scene and LoadMesh reports the check as bad input.
+namespace Assimp {
+void aiAssertViolation(const char* expression, const char* file, int line) {
+    berrysynth::scene::failed_assimp_check = std::string("'").append(expression) + "' failed at " + file + ":" + std::to_string(line);
+    throw std::runtime_error(berrysynth::scene::failed_assimp_check);
+}
+}  // namespace Assimp
+
+namespace berrysynth::scene {
 
 Mesh LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
     const std::string where = named_at.ToString() + ": mesh '" + path.string() + "'";
@@ -44,8 +63,14 @@ Mesh LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
     // are dropped by SortByPType + the ignore flags.
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
     const std::string reexport = "; re-export it as OBJ, PLY, STL, DAE, glTF or FBX with triangle faces and finite vertex positions";
+    failed_assimp_check.clear();
+    const auto unreadable = [&] {
+        return where + (failed_assimp_check.empty() ? ": cannot be read: " + std::string(importer.GetErrorString())
+                                                    : ": assimp could not read this mesh (internal check " + failed_assimp_check + ")") +
+               reexport;
+    };
     const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
-    if (scene == nullptr) ThrowBadInput(where + ": cannot be read: " + importer.GetErrorString() + reexport);
+    if (scene == nullptr) ThrowBadInput(unreadable());
     // Checked before post-processing: FindInvalidData would drop a mesh with a NaN vertex and
     // leave only "no meshes remaining".
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
@@ -60,7 +85,7 @@ Mesh LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
     scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                          aiProcess_PreTransformVertices | aiProcess_SortByPType |
                                          aiProcess_GenSmoothNormals | aiProcess_FindInvalidData);
-    if (scene == nullptr) ThrowBadInput(where + ": cannot be read: " + importer.GetErrorString() + reexport);
+    if (scene == nullptr) ThrowBadInput(unreadable());
     Mesh out;
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
         const aiMesh* in = scene->mMeshes[m];
