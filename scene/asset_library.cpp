@@ -1,5 +1,6 @@
 #include "scene/asset_library.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
@@ -82,8 +83,18 @@ uint32_t NextAssetId() {
 }
 
 Eigen::Isometry3f FruitModelFromMesh(const Mesh& mesh, const Eigen::Vector3f& stem, const Eigen::Vector3f& tip) {
+    // Rows: an orthonormal frame whose third axis is stem-to-tip, built in double by Gram-Schmidt.
+    // (FromTwoVectors in float lost ~0.2 degrees for bent berries, whose axis is nearly opposite
+    // to +Z: the validator caught stem_to_tip disagreeing with cam_R_m2c.)
+    const Eigen::Vector3d z = (tip - stem).cast<double>().normalized();
+    const Eigen::Vector3d helper = std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    const Eigen::Vector3d x = (helper - helper.dot(z) * z).normalized();
+    Eigen::Matrix3d model_from_mesh;
+    model_from_mesh.row(0) = x;
+    model_from_mesh.row(1) = z.cross(x);
+    model_from_mesh.row(2) = z;
     Eigen::Isometry3f t = Eigen::Isometry3f::Identity();
-    t.linear() = Eigen::Quaternionf::FromTwoVectors(tip - stem, Eigen::Vector3f::UnitZ()).toRotationMatrix();
+    t.linear() = model_from_mesh.cast<float>();
     Bounds b{t * mesh.positions[0], t * mesh.positions[0]};
     for (const Eigen::Vector3f& p : mesh.positions) {
         b.min = b.min.cwiseMin(t * p);
