@@ -692,7 +692,7 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
             most += spec.foliage.back().count.Highest();
         }
         if (most > kMaxPlantsPerFrame) {
-            r.Fail(foliage, "up to " + std::to_string(static_cast<int64_t>(most)) + " plants per frame exceeds the limit of " + std::to_string(kMaxPlantsPerFrame) + "; lower foliage[].count");
+            r.Fail(foliage, "up to " + std::to_string(static_cast<int64_t>(most)) + " plants per frame exceed the limit of " + std::to_string(kMaxPlantsPerFrame) + " (kMaxPlantsPerFrame in scene/spec/scene_spec.h; every plant costs ~15-60k triangles); lower foliage[].count, or raise the limit there and rebuild");
         }
     }
     if (const YAML::Node sensor = root["sensor"]) {

@@ -1,0 +1,7 @@
+# Fruit asked to hang from plants, but the spec has no foliage.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - procedural: {shape: conical}
+    position: on_plants

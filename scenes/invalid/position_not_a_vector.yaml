@@ -1,0 +1,7 @@
+# A fruit position that is neither [x, y, z] nor on_plants.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - procedural: {shape: conical}
+    position: on_plant
