@@ -35,5 +35,6 @@ Command AddPreviewCommand(CLI::App& app);
 Command AddReportCommand(CLI::App& app);
 Command AddSweepCommand(CLI::App& app);
 Command AddBenchCommand(CLI::App& app);
+Command AddExportFrameCommand(CLI::App& app);
 
 }  // namespace berrysynth::tools

@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
         tools::AddReportCommand(app),
         tools::AddSweepCommand(app),
         tools::AddBenchCommand(app),
+        tools::AddExportFrameCommand(app),
     };
 #endif
     try {
