@@ -72,7 +72,11 @@ Eigen::Isometry3d FromRowMajor(const std::array<double, 16>& m) {
     return t;
 }
 
-double AzimuthDeg(const Eigen::Vector3d& v) { return std::atan2(v.x(), -v.z()) * 180 / std::numbers::pi; }
+// In (-180, 180] as DATASET.md says: atan2 gives -180 for x = -0.
+double AzimuthDeg(const Eigen::Vector3d& v) {
+    const double deg = std::atan2(v.x(), -v.z()) * 180 / std::numbers::pi;
+    return deg == -180 ? 180 : deg;
+}
 
 double ElevationDeg(const Eigen::Vector3d& v) {
     return std::asin(std::clamp(-v.y(), -1.0, 1.0)) * 180 / std::numbers::pi;
