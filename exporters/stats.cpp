@@ -574,7 +574,9 @@ DatasetStats ComputeStats(const Dataset& dataset) {
             s.distance_m.push_back(std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]) / 1000);
             s.length_mm.push_back(f.length_m * 1000);
             s.width_mm.push_back(f.width_m * 1000);
-            for (const auto& [key, value] : f.labels) ++s.fruit_labels[key][value];
+            for (const auto& [key, value] : f.labels) {
+                if (key != "seed") ++s.fruit_labels[key][value];  // a seed per berry is no category
+            }
             ++s.assets[f.asset];
             for (int k = 0; k < 2; ++k)
                 ++s.keypoint_visibility[k][std::clamp(a.keypoints[k].visibility, 0, 2)];
