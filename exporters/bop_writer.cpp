@@ -223,7 +223,11 @@ void BopWriter::WriteFrame(const scene::FrameDescription& frame, const renderer:
         gt["model"] = StageModel(*inst->asset);
         gt["cam_R_m2c"] = f.cam_R_m2c;
         gt["cam_t_m2c"] = f.cam_t_m2c;
-        gt["info"] = {{"bbox_obj", BopBox(cv::boundingRect(all))},
+        // The box from the pixel list: OpenCV 4.6's boundingRect of a mask is wrong for narrow
+        // masks (a 3-column mask gave width 1; the RLE fuzzer found it).
+        std::vector<cv::Point> all_pixels;
+        cv::findNonZero(all, all_pixels);
+        gt["info"] = {{"bbox_obj", BopBox(cv::boundingRect(all_pixels))},
                       {"bbox_visib", BopBox(box_visib)},
                       {"px_count_all", px_all},
                       {"px_count_valid", px_valid},

@@ -35,7 +35,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     Require(cv::countNonZero(mask) == area);
     const std::optional<cv::Rect> box = rle->Bbox();
     Require(box.has_value() == (area > 0));
-    if (box) Require(*box == cv::boundingRect(mask));
+    // The reference box from the pixel list: OpenCV 4.6's boundingRect of a narrow mask is
+    // wrong (this target's first finding, crash-df1af4f1: a 5x3 mask).
+    std::vector<cv::Point> pixels;
+    if (box) cv::findNonZero(mask, pixels);
+    if (box) Require(*box == cv::boundingRect(pixels));
     const Rle again = EncodeMask(mask);
     Require(cv::countNonZero(Decode(again) != mask) == 0);
     Require(FromCompressedString(ToCompressedString(again.counts), height, width) == again);
