@@ -1,7 +1,9 @@
 // A lossless PNG encoder for the frame images (8-bit grey or BGR, 16-bit grey), written for
 // speed: rows filtered with PNG's Sub filter, deflated by zlib at level 1 with the run-length
-// strategy. It took about a third of OpenCV's imencode time at level 1 on the bench frames
-// (berrysynth_micro_bench BM_Png*), with files of similar size. Any PNG reader decodes it.
+// strategy. Against OpenCV's imencode at level 1 (berrysynth_micro_bench BM_Png*, CPU time):
+// 5.4 vs 8.3 ms for a 640x480 colour frame, 1.6 vs 4.8 ms for a 16-bit instance map. Files of
+// a scenes/foliage.yaml frame: colour 141 vs 146 kB, depth 89 vs 81 kB, instances 14 vs 19 kB.
+// Any PNG reader decodes it.
 #pragma once
 
 #include <opencv2/core.hpp>

@@ -131,6 +131,7 @@ struct Placed {
 
 struct PlacedPlant {
     Eigen::Isometry3d world_from_plant;
+    Eigen::Isometry3d plant_from_world;  // for the placement test of every fruit candidate
     PlantAsset asset;
 };
 
@@ -189,9 +190,10 @@ FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, 
         const int count = static_cast<int>(std::lround(fs.count.Sample(rng)));
         for (int k = 0; k < count; ++k) {
             const PlantParams params = DrawVariant<PlantParams>(fs, fs.variants, spec.seed, kPlantGroupTag + g, rng, SamplePlant);
-            PlacedPlant p{Eigen::Isometry3d::Identity(), assets.Plant(params)};
+            PlacedPlant p{Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity(), assets.Plant(params)};
             p.world_from_plant.translation() = SampleVec3(fs.position, rng);
             p.world_from_plant.rotate(Eigen::AngleAxisd(fs.yaw_deg.Sample(rng) * kDegToRad, Eigen::Vector3d::UnitZ()));
+            p.plant_from_world = p.world_from_plant.inverse();
             plants.push_back(std::move(p));
         }
     }
@@ -224,7 +226,7 @@ FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, 
                     if ((p.centre - centre).norm() < p.radius + radius) return false;
                 }
                 for (const PlacedPlant& p : plants) {
-                    if (p.asset.occupied->IntersectsSphere((p.world_from_plant.inverse() * centre).cast<float>(), static_cast<float>(radius))) return false;
+                    if (p.asset.occupied->IntersectsSphere((p.plant_from_world * centre).cast<float>(), static_cast<float>(radius))) return false;
                 }
                 return true;
             };

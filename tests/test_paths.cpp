@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <map>
+#include <sstream>
+
 namespace berrysynth::testing {
 
 std::filesystem::path SourceDir() { return BERRYSYNTH_SOURCE_DIR; }
@@ -17,6 +21,46 @@ std::filesystem::path ScratchDir() {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir;
+}
+
+std::string Slurp(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void Spit(const std::filesystem::path& path, const std::string& bytes) { std::ofstream(path, std::ios::binary) << bytes; }
+
+namespace {
+
+// Every regular file under `dir` by its relative path, with its bytes.
+std::map<std::string, std::string> Tree(const std::filesystem::path& dir) {
+    std::map<std::string, std::string> files;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+        if (entry.is_regular_file()) files[std::filesystem::relative(entry.path(), dir).string()] = Slurp(entry.path());
+    }
+    return files;
+}
+
+}  // namespace
+
+std::string TreeDifference(const std::filesystem::path& expected_dir, const std::filesystem::path& actual_dir) {
+    const auto expected = Tree(expected_dir), actual = Tree(actual_dir);
+    std::string out;
+    int shown = 0;
+    for (const auto& [name, bytes] : expected) {
+        const auto it = actual.find(name);
+        if (it != actual.end() && it->second == bytes) continue;
+        out += (it == actual.end() ? "  missing " : "  differs ") + name + "\n";
+        if (++shown == 10) return out + "  ...\n";
+    }
+    for (const auto& [name, bytes] : actual) {
+        if (expected.count(name) != 0) continue;
+        out += "  extra " + name + "\n";
+        if (++shown == 10) return out + "  ...\n";
+    }
+    return out;
 }
 
 }  // namespace berrysynth::testing

@@ -14,13 +14,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 // The first vertex of a binary PLY written by scene::WritePly (x y z are its first properties).
 Eigen::Vector3f FirstPlyVertex(const fs::path& p) {
     const std::string ply = Slurp(p);

@@ -33,47 +33,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr const char* kSpec = "scenes/demo.yaml";
 
-std::string Slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 std::string Quoted(const fs::path& p) { return "'" + p.string() + "'"; }
-
-// Every regular file under `dir` by its relative path, with its bytes.
-std::map<std::string, std::string> Tree(const fs::path& dir) {
-    std::map<std::string, std::string> files;
-    for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-        if (entry.is_regular_file())
-            files[fs::relative(entry.path(), dir).string()] = Slurp(entry.path());
-    }
-    return files;
-}
-
-// "" when both trees hold the same files with the same bytes, else the first differences.
-std::string TreeDifference(const fs::path& expected_dir, const fs::path& actual_dir) {
-    const auto expected = Tree(expected_dir), actual = Tree(actual_dir);
-    std::string out;
-    int shown = 0;
-    for (const auto& [name, bytes] : expected) {
-        const auto it = actual.find(name);
-        if (it == actual.end()) {
-            out += "  missing " + name + "\n";
-        } else if (it->second != bytes) {
-            out += "  differs " + name + "\n";
-        } else {
-            continue;
-        }
-        if (++shown == 10) return out + "  ...\n";
-    }
-    for (const auto& [name, bytes] : actual) {
-        if (expected.count(name) == 0) out += "  extra " + name + "\n";
-        if (expected.count(name) == 0 && ++shown == 10) return out + "  ...\n";
-    }
-    return out;
-}
 
 size_t CountRecords(const fs::path& out) {
     std::error_code ec;

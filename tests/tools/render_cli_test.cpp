@@ -11,15 +11,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-void Spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
-
 TEST(RenderCliTest, DemoRendersAndEveryLabelValidates) {
     const fs::path out = ScratchDir() / "demo";
     const CommandResult render = RunBerrysynth("render scenes/demo.yaml -o '" + out.string() + "' -n 3 -q");

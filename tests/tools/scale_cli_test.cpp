@@ -11,13 +11,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 // Renders the demo spec with a pinned date, so that two runs can compare byte for byte.
 void Render(const fs::path& out, const std::string& extra) {
     const CommandResult r = RunBerrysynth("render scenes/demo.yaml -o '" + out.string() + "' -n 4 -q " + extra);

@@ -23,35 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-std::map<std::string, std::string> Tree(const fs::path& dir) {
-    std::map<std::string, std::string> files;
-    for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-        if (entry.is_regular_file()) files[fs::relative(entry.path(), dir).string()] = Slurp(entry.path());
-    }
-    return files;
-}
-
-// "" when both trees hold the same files with the same bytes, else the differing names.
-std::string TreeDifference(const fs::path& expected_dir, const fs::path& actual_dir) {
-    const auto expected = Tree(expected_dir), actual = Tree(actual_dir);
-    std::string out;
-    for (const auto& [name, bytes] : expected) {
-        const auto it = actual.find(name);
-        if (it == actual.end() || it->second != bytes) out += (it == actual.end() ? "  missing " : "  differs ") + name + "\n";
-    }
-    for (const auto& [name, bytes] : actual) {
-        if (expected.count(name) == 0) out += "  extra " + name + "\n";
-    }
-    return out;
-}
-
 size_t CountRecords(const fs::path& dataset) {
     std::error_code ec;
     size_t n = 0;

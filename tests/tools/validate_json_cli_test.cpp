@@ -12,13 +12,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 // RunBerrysynth folds stderr into the output; validate prints nothing there on success.
 nlohmann::json ValidateJson(const fs::path& dir, int expected_exit) {
     const CommandResult r = RunBerrysynth("validate --json '" + dir.string() + "'");
