@@ -88,19 +88,6 @@ scene::FrameDescription GridOfBerries(const scene::CameraIntrinsics& camera,
     return frame;
 }
 
-void WritePpm(const std::filesystem::path& file, const cv::Mat& bgr) {
-    std::ofstream out(file, std::ios::binary);
-    out << "P6\n" << bgr.cols << " " << bgr.rows << "\n255\n";
-    for (int y = 0; y < bgr.rows; ++y) {
-        for (int x = 0; x < bgr.cols; ++x) {
-            const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
-            out.put(static_cast<char>(p[2]))
-                .put(static_cast<char>(p[1]))
-                .put(static_cast<char>(p[0]));
-        }
-    }
-}
-
 TEST(DistortionTest, ProjectedKeypointsLandOnTheirPixels) {
     Renderer renderer(2);
     for (const scene::CameraIntrinsics& camera : {Barrel(), D435ColorWithLens()}) {
@@ -274,7 +261,7 @@ TEST(DistortionTest, Pictures) {
         cross(uv, camera.width);
     }
     std::filesystem::create_directories(dir);
-    WritePpm(std::filesystem::path(dir) / "distortion_pinhole_vs_barrel.ppm", side);
+    testing::WritePpm(std::filesystem::path(dir) / "distortion_pinhole_vs_barrel.ppm", side);
 }
 
 }  // namespace

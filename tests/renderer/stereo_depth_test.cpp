@@ -410,19 +410,6 @@ cv::Vec3b ReasonColor(uint8_t reason) {
     return {0, 0, 0};
 }
 
-void WritePpm(const std::filesystem::path& file, const cv::Mat& bgr) {
-    std::ofstream out(file, std::ios::binary);
-    out << "P6\n" << bgr.cols << " " << bgr.rows << "\n255\n";
-    for (int y = 0; y < bgr.rows; ++y) {
-        for (int x = 0; x < bgr.cols; ++x) {
-            const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
-            out.put(static_cast<char>(p[2]))
-                .put(static_cast<char>(p[1]))
-                .put(static_cast<char>(p[0]));
-        }
-    }
-}
-
 std::shared_ptr<const scene::Asset> Recolored(const std::shared_ptr<const scene::Asset>& asset,
                                               const Eigen::Vector3f& rgb, uint32_t id) {
     scene::Asset a = *asset;
@@ -471,7 +458,7 @@ TEST(StereoDepthTest, Pictures) {
             side.at<cv::Vec3b>(y, 3 * w + x) = pipe.left.color_bgr.at<cv::Vec3b>(y, x);
         }
     }
-    WritePpm(std::filesystem::path(dir) / "stereo_depth_ideal_model_reasons_color.ppm", side);
+    testing::WritePpm(std::filesystem::path(dir) / "stereo_depth_ideal_model_reasons_color.ppm", side);
     // A close-up of the noise: the modelled minus the ideal depth on the flat wall at 1 m, ±10 mm.
     const StereoDepthResult wall = pipe.Run(WallFrame(1.0), Defaults(), 7);
     cv::Mat noise(h, w, CV_8UC3);
@@ -483,7 +470,7 @@ TEST(StereoDepthTest, Pictures) {
                       : cv::Vec3b(0, 0, 0);
         }
     }
-    WritePpm(std::filesystem::path(dir) / "stereo_depth_wall_1m_noise_pm10mm.ppm", noise);
+    testing::WritePpm(std::filesystem::path(dir) / "stereo_depth_wall_1m_noise_pm10mm.ppm", noise);
 }
 
 }  // namespace

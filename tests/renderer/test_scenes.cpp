@@ -1,5 +1,7 @@
 #include "tests/renderer/test_scenes.h"
 
+#include <fstream>
+
 #include <cmath>
 #include <numbers>
 
@@ -55,6 +57,19 @@ scene::FrameDescription AxisFrame(int width, int height, double f) {
     light.radiance = {2, 2, 2};
     frame.lights.push_back(light);
     return frame;
+}
+
+void WritePpm(const std::filesystem::path& file, const cv::Mat& bgr) {
+    std::ofstream out(file, std::ios::binary);
+    out << "P6\n" << bgr.cols << " " << bgr.rows << "\n255\n";
+    for (int y = 0; y < bgr.rows; ++y) {
+        for (int x = 0; x < bgr.cols; ++x) {
+            const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+            out.put(static_cast<char>(p[2]))
+                .put(static_cast<char>(p[1]))
+                .put(static_cast<char>(p[0]));
+        }
+    }
 }
 
 }  // namespace berrysynth::testing

@@ -1,7 +1,9 @@
 // Frames built in code for the renderer tests, with analytic answers.
 #pragma once
 
+#include <filesystem>
 #include <memory>
+#include <opencv2/core.hpp>
 
 #include "scene/frame.h"
 
@@ -13,5 +15,8 @@ std::shared_ptr<const scene::Asset> SphereAsset(double radius, int rings, int se
 // A camera at the world origin looking along +Z (world = camera frame), odd image size so
 // that the optical axis runs through the centre of pixel (cx, cy).
 scene::FrameDescription AxisFrame(int width = 321, int height = 241, double f = 300);
+
+// Writes a CV_8UC3 BGR image as binary PPM (the picture tests: no codec needed to look).
+void WritePpm(const std::filesystem::path& file, const cv::Mat& bgr);
 
 }  // namespace berrysynth::testing
