@@ -82,6 +82,29 @@ double ElevationDeg(const Eigen::Vector3d& v) {
     return std::asin(std::clamp(-v.y(), -1.0, 1.0)) * 180 / std::numbers::pi;
 }
 
+double VisibleFraction(int64_t visible_px, int64_t silhouette_px) {
+    if (visible_px == 0) return 0;
+    return std::min(1.0, static_cast<double>(visible_px) / static_cast<double>(std::max(silhouette_px, visible_px)));
+}
+
+std::vector<double> FruitVisibleFractions(const scene::FrameDescription& frame,
+                                          const renderer::RenderedFrame& rendered) {
+    std::vector<int64_t> pixels(65536, 0);
+    for (int y = 0; y < rendered.instance_ids.rows; ++y) {
+        const uint16_t* row = rendered.instance_ids.ptr<uint16_t>(y);
+        for (int x = 0; x < rendered.instance_ids.cols; ++x) ++pixels[row[x]];
+    }
+    std::vector<double> out;
+    size_t silhouette = 0;
+    for (const scene::Instance& inst : frame.instances) {
+        if (inst.category != scene::Category::kFruit) continue;
+        const renderer::Silhouette& s = rendered.silhouettes[silhouette++];
+        BERRYSYNTH_CHECK(s.instance_id == inst.instance_id);
+        out.push_back(VisibleFraction(pixels[inst.instance_id], s.pixel_count));
+    }
+    return out;
+}
+
 FrameRecord Annotate(const scene::FrameDescription& frame, const renderer::RenderedFrame& rendered,
                      const cv::Mat& depth_units) {
     FrameRecord record;
@@ -128,7 +151,7 @@ FrameRecord Annotate(const scene::FrameDescription& frame, const renderer::Rende
         // of the whole scene and of the fruit alone round differently at an edge.
         const cv::Rect amodal = s.pixel_count > 0 ? (s.bbox | box) : box;
         a.bbox_amodal = {amodal.x, amodal.y, amodal.width, amodal.height};
-        a.visib_fract = std::min(1.0, static_cast<double>(a.area) / std::max<int64_t>(s.pixel_count, a.area));
+        a.visib_fract = VisibleFraction(a.area, s.pixel_count);
 
         const scene::Asset& asset = *inst.asset;
         const Eigen::Isometry3d camera_from_object = camera_from_world * inst.world_from_object;

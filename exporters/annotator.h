@@ -3,6 +3,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "exporters/dataset.h"
 #include "renderer/rendered_frame.h"
@@ -33,6 +34,13 @@ Eigen::Isometry3d FromRowMajor(const std::array<double, 16>& m);
 // DATASET.md's state-space angles of a camera-frame unit vector, in degrees.
 double AzimuthDeg(const Eigen::Vector3d& v);
 double ElevationDeg(const Eigen::Vector3d& v);
+
+// visib_fract (DATASET.md): a fruit's visible pixels over those of its unoccluded silhouette.
+double VisibleFraction(int64_t visible_px, int64_t silhouette_px);
+// The visib_fract of each fruit instance of a rendered frame, in instance order (0 for a fruit
+// that shows no pixel): what fruit[].occlusion targets are checked against.
+std::vector<double> FruitVisibleFractions(const scene::FrameDescription& frame,
+                                          const renderer::RenderedFrame& rendered);
 
 // `depth_units` is the quantised depth that will be written (QuantiseDepth).
 FrameRecord Annotate(const scene::FrameDescription& frame, const renderer::RenderedFrame& rendered,

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <thread>
 
+#include "exporters/annotator.h"
 #include "exporters/bop_writer.h"
 #include "exporters/progress.h"
 #include "renderer/renderer.h"
@@ -117,6 +118,13 @@ private:
 
 }  // namespace
 
+scene::FruitVisibility Visibility(renderer::Renderer& renderer, std::optional<renderer::RenderedFrame>& last) {
+    return [&renderer, &last](const scene::FrameDescription& frame) {
+        last = renderer.Render(frame);
+        return FruitVisibleFractions(frame, *last);
+    };
+}
+
 RenderSummary RunRender(const RenderOptions& options) {
     const auto setup_start = std::chrono::steady_clock::now();
     // Everything that can be wrong with the input is found here, before the output exists.
@@ -142,9 +150,11 @@ RenderSummary RunRender(const RenderOptions& options) {
     }
     // What only sampling finds (fruit that cannot be placed, exclude regions that leave nothing)
     // shows in the first frame; drawn before the writer exists, it leaves nothing in -o.
+    std::optional<scene::FrameDescription> first_frame;
+    std::optional<renderer::RenderedFrame> first_buffers;
     if (first < end) {
         scene::GenerateVariants(spec, assets, options.threads);
-        scene::SampleFrame(spec, assets, first);
+        first_frame = scene::SampleFrame(spec, assets, first, Visibility(renderer, first_buffers));
     }
     RunManifest manifest{Sha256Hex(resolved), spec.seed, first, end - first, DateCreated(), options.bop};
     RenderSummary summary;
@@ -163,9 +173,17 @@ RenderSummary RunRender(const RenderOptions& options) {
                 continue;
             }
             const auto sample_start = std::chrono::steady_clock::now();
-            scene::FrameDescription frame = scene::SampleFrame(spec, assets, i);
+            std::optional<renderer::RenderedFrame> measured;
+            scene::FrameDescription frame;
+            if (i == first && first_frame) {
+                frame = std::move(*first_frame);
+                measured = std::move(first_buffers);
+            } else {
+                frame = scene::SampleFrame(spec, assets, i, Visibility(renderer, measured));
+            }
             const auto sample_end = std::chrono::steady_clock::now();
-            renderer::RenderedFrame buffers = renderer.Render(frame);
+            // With occlusion targets the sampler's last measurement is of the frame it returns.
+            renderer::RenderedFrame buffers = measured ? std::move(*measured) : renderer.Render(frame);
             buffers.times.sample_ms = std::chrono::duration<double, std::milli>(sample_end - sample_start).count();
             for (const scene::Instance& inst : frame.instances) buffers.times.triangles += static_cast<int64_t>(inst.asset->mesh.TriangleCount());
             queue.Push(std::move(frame), std::move(buffers));

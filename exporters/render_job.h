@@ -9,7 +9,13 @@
 
 #include "exporters/dataset_writer.h"
 #include "exporters/progress.h"
+#include "renderer/rendered_frame.h"
+#include "scene/sampler.h"
 #include "scene/spec/scene_spec.h"
+
+namespace berrysynth::renderer {
+class Renderer;
+}
 
 namespace berrysynth::exporters {
 
@@ -36,6 +42,11 @@ struct RenderSummary {
     double frames_s = 0;  // from the first frame sampled to the last frame committed
     int64_t frames_rendered = 0;
 };
+
+// The sampler's FruitVisibility for fruit[].occlusion targets, measured by rendering the frame;
+// `last` keeps the latest rendering, which is of the frame SampleFrame returns, so that frame
+// need not be rendered again.
+scene::FruitVisibility Visibility(renderer::Renderer& renderer, std::optional<renderer::RenderedFrame>& last);
 
 // Throws Error on bad input (before anything is written) or on I/O failure (finished frames
 // stay committed for --resume).

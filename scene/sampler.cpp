@@ -1,11 +1,13 @@
 #include "scene/sampler.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <exception>
 #include <functional>
 #include <mutex>
 #include <numbers>
+#include <sstream>
 #include <thread>
 
 #include "scene/procedural/strawberry.h"
@@ -16,6 +18,7 @@ namespace {
 constexpr double kDegToRad = std::numbers::pi / 180;
 constexpr int kPlacementTries = 200;
 constexpr int kOrientationTries = 10000;
+constexpr int kOcclusionRounds = 50;
 
 Eigen::Vector3d SampleVec3(const Vec3Spec& v, Rng& rng) {
     const double x = v[0].Sample(rng);
@@ -124,10 +127,21 @@ Params DrawVariant(const Spec& s, int variants, uint64_t spec_seed, uint64_t gro
 
 constexpr uint64_t kPlantGroupTag = 0x1000;  // foliage group g draws with tag 0x1000 + g, fruit with g
 
-struct Placed {
-    Eigen::Vector3d centre;
-    double radius;
+struct PlacedFruit {
+    const FruitSpec* spec = nullptr;
+    Instance fruit;
+    std::shared_ptr<const Asset> peduncle;
+    Eigen::Vector3d centre{0, 0, 0};
+    double radius = 0;   // of the placement sphere
+    double stalk_m = 0;  // how far the stalk rises above the calyx
+    int group_count = 0;  // fruit of its group in this frame, for the error message
 };
+
+std::string ShortNumber(double x) {
+    std::ostringstream s;
+    s << x;
+    return s.str();
+}
 
 struct PlacedPlant {
     Eigen::Isometry3d world_from_plant;
@@ -151,7 +165,8 @@ Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& targ
     return world_from_camera;
 }
 
-FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, int64_t frame_index) {
+FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, int64_t frame_index,
+                             const FruitVisibility& visibility) {
     FrameDescription f;
     f.frame_index = frame_index;
     f.seed = FrameSeed(spec.seed, frame_index);
@@ -198,109 +213,145 @@ FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, 
         }
     }
 
-    // Fruit first (ids 1..n, in spec order), then their stalks, the plants, the ground.
-    std::vector<Placed> placed;
-    std::vector<Instance> stalks;
-    uint16_t next_id = 1;
+    // Rejection sampling on spheres as wide as each fruit: bodies never interpenetrate each
+    // other or leaves (the spheres of elongated fruit leave their tips and sepals a little
+    // freedom).
+    std::vector<PlacedFruit> fruit;
+    const auto free = [&](const Eigen::Vector3d& centre, double radius, size_t self) {
+        for (size_t j = 0; j < fruit.size(); ++j) {
+            if (j != self && (fruit[j].centre - centre).norm() < fruit[j].radius + radius) return false;
+        }
+        for (const PlacedPlant& p : plants) {
+            if (p.asset.occupied->IntersectsSphere((p.plant_from_world * centre).cast<float>(), static_cast<float>(radius))) return false;
+        }
+        return true;
+    };
+    // Draws fruit k's pose until it is free; fruit[k] holds its asset and spec.
+    const auto place = [&](size_t k) {
+        PlacedFruit& pf = fruit[k];
+        const FruitSpec& fs = *pf.spec;
+        // Model +Z goes to `direction`; the spin turns the fruit about its own axis first.
+        const auto rotation = [](const Eigen::Vector3d& direction, double spin_rad) -> Eigen::Matrix3d {
+            return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), direction).toRotationMatrix() *
+                   Eigen::AngleAxisd(spin_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        };
+        for (int tries = 0;; ++tries) {
+            if (tries == kPlacementTries) {
+                ThrowAt(fs.loc, "cannot place " + std::to_string(pf.group_count) + " fruit of this group without overlap (with each other or with leaves) in " +
+                                    std::to_string(kPlacementTries) + " tries; widen fruit[].position or lower fruit[].count or foliage[].count");
+            }
+            if (fs.on_plants) {
+                // The top of the fruit's stalk (its calyx without one) hangs at a truss point.
+                BERRYSYNTH_CHECK(!plants.empty());  // the spec loader demands plants
+                const Eigen::Vector3d stem = pf.fruit.asset->axis->stem.cast<double>();
+                const PlacedPlant& p = plants[static_cast<size_t>(rng.UniformInt(static_cast<int>(plants.size())))];
+                const auto& truss = p.asset.truss_points;
+                const Eigen::Vector3d top = p.world_from_plant * truss[static_cast<size_t>(rng.UniformInt(static_cast<int>(truss.size())))].cast<double>();
+                const Eigen::Matrix3d r = rotation(SampleAllowedDirection(fs.orientation, camera_from_world, rng), fs.spin_deg.Sample(rng) * kDegToRad);
+                pf.centre = top - r * (stem - pf.stalk_m * Eigen::Vector3d::UnitZ());
+                pf.fruit.world_from_object.linear() = r;
+                if (free(pf.centre, pf.radius, k)) break;
+            } else {
+                pf.centre = SampleVec3(fs.position, rng);
+                if (!free(pf.centre, pf.radius, k)) continue;
+                const Eigen::Vector3d direction = SampleAllowedDirection(fs.orientation, camera_from_world, rng);
+                pf.fruit.world_from_object.linear() = rotation(direction, fs.spin_deg.Sample(rng) * kDegToRad);
+                break;
+            }
+        }
+        pf.fruit.world_from_object.translation() = pf.centre;
+    };
     for (size_t g = 0; g < spec.fruit.size(); ++g) {
         const FruitSpec& fs = spec.fruit[g];
         const int count = static_cast<int>(std::lround(fs.count.Sample(rng)));
         for (int k = 0; k < count; ++k) {
-            Instance inst;
-            std::shared_ptr<const Asset> peduncle;
+            PlacedFruit pf;
+            pf.spec = &fs;
+            pf.group_count = count;
             if (fs.procedural) {
                 const StrawberryParams params = DrawVariant<StrawberryParams>(*fs.procedural, fs.procedural->variants, spec.seed, g, rng, SampleBerry);
                 const ProceduralFruit berry = assets.Procedural(params);
-                inst.asset = berry.fruit;
-                peduncle = berry.peduncle;
+                pf.fruit.asset = berry.fruit;
+                pf.peduncle = berry.peduncle;
             } else {
-                inst.asset = assets.MeshFruit(g);
+                pf.fruit.asset = assets.MeshFruit(g);
             }
-            // Rejection sampling on spheres as wide as the fruit: bodies never interpenetrate
-            // each other or leaves (the spheres of elongated fruit leave their tips and sepals a
-            // little freedom).
-            const Eigen::Vector3f size = ComputeBounds(inst.asset->mesh).Size();
-            const double radius = 0.5 * std::max(size.x(), size.y());
-            const auto free = [&](const Eigen::Vector3d& centre) {
-                for (const Placed& p : placed) {
-                    if ((p.centre - centre).norm() < p.radius + radius) return false;
-                }
-                for (const PlacedPlant& p : plants) {
-                    if (p.asset.occupied->IntersectsSphere((p.plant_from_world * centre).cast<float>(), static_cast<float>(radius))) return false;
-                }
-                return true;
-            };
-            // Model +Z goes to `direction`; the spin turns the fruit about its own axis first.
-            const auto rotation = [](const Eigen::Vector3d& direction, double spin_rad) -> Eigen::Matrix3d {
-                return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), direction).toRotationMatrix() *
-                       Eigen::AngleAxisd(spin_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-            };
-            const auto fail = [&] {
-                ThrowAt(fs.loc, "cannot place " + std::to_string(count) + " fruit of this group without overlap (with each other or with leaves) in " +
-                                    std::to_string(kPlacementTries) + " tries; widen fruit[].position or lower fruit[].count or foliage[].count");
-            };
-            Eigen::Vector3d position;
-            if (fs.on_plants) {
-                // The top of the fruit's stalk (its calyx without one) hangs at a truss point.
-                BERRYSYNTH_CHECK(!plants.empty());  // the spec loader demands plants
-                const Eigen::Vector3d stem = inst.asset->axis->stem.cast<double>();
-                double stalk_m = 0;
-                if (peduncle) {
-                    for (const Eigen::Vector3f& v : peduncle->mesh.positions) stalk_m = std::max(stalk_m, stem.z() - v.z());
-                }
-                for (int tries = 0;; ++tries) {
-                    if (tries == kPlacementTries) fail();
-                    const PlacedPlant& p = plants[static_cast<size_t>(rng.UniformInt(static_cast<int>(plants.size())))];
-                    const auto& truss = p.asset.truss_points;
-                    const Eigen::Vector3d top = p.world_from_plant * truss[static_cast<size_t>(rng.UniformInt(static_cast<int>(truss.size())))].cast<double>();
-                    const Eigen::Matrix3d r = rotation(SampleAllowedDirection(fs.orientation, camera_from_world, rng), fs.spin_deg.Sample(rng) * kDegToRad);
-                    position = top - r * (stem - stalk_m * Eigen::Vector3d::UnitZ());
-                    inst.world_from_object.linear() = r;
-                    if (free(position)) break;
-                }
-            } else {
-                for (int tries = 0;; ++tries) {
-                    if (tries == kPlacementTries) fail();
-                    position = SampleVec3(fs.position, rng);
-                    if (free(position)) break;
-                }
-                const Eigen::Vector3d direction = SampleAllowedDirection(fs.orientation, camera_from_world, rng);
-                inst.world_from_object.linear() = rotation(direction, fs.spin_deg.Sample(rng) * kDegToRad);
+            const Eigen::Vector3f size = ComputeBounds(pf.fruit.asset->mesh).Size();
+            pf.radius = 0.5 * std::max(size.x(), size.y());
+            if (pf.peduncle) {
+                const double stem_z = pf.fruit.asset->axis->stem.z();
+                for (const Eigen::Vector3f& v : pf.peduncle->mesh.positions) pf.stalk_m = std::max(pf.stalk_m, stem_z - v.z());
             }
-            placed.push_back({position, radius});
-            inst.world_from_object.translation() = position;
-            inst.instance_id = next_id++;
-            inst.category = Category::kFruit;
-            f.instances.push_back(inst);
-            if (peduncle) {
-                Instance stalk = inst;
-                stalk.asset = peduncle;
-                stalk.category = Category::kPeduncle;
-                stalks.push_back(stalk);
-            }
+            fruit.push_back(std::move(pf));
+            place(fruit.size() - 1);
         }
     }
-    for (Instance& stalk : stalks) {
-        stalk.instance_id = next_id++;
-        f.instances.push_back(stalk);
-    }
-    for (const PlacedPlant& p : plants) {
-        Instance leaves;
-        leaves.asset = p.asset.leaves;
-        leaves.world_from_object = p.world_from_plant;
-        leaves.instance_id = next_id++;
-        leaves.category = Category::kLeaf;
-        f.instances.push_back(leaves);
-    }
-    if (assets.Ground()) {
-        Instance g;
-        g.asset = assets.Ground();
-        g.world_from_object.translation() = Eigen::Vector3d(0, 0, spec.background.ground_height_m);
-        g.instance_id = next_id++;
-        g.category = Category::kGround;
-        f.instances.push_back(g);
+
+    // Fruit first (ids 1..n, in spec order), then their stalks, the plants, the ground.
+    const auto assemble = [&] {
+        f.instances.clear();
+        uint16_t next_id = 1;
+        for (PlacedFruit& pf : fruit) {
+            pf.fruit.instance_id = next_id++;
+            pf.fruit.category = Category::kFruit;
+            f.instances.push_back(pf.fruit);
+        }
+        for (const PlacedFruit& pf : fruit) {
+            if (!pf.peduncle) continue;
+            Instance stalk = pf.fruit;
+            stalk.asset = pf.peduncle;
+            stalk.category = Category::kPeduncle;
+            stalk.instance_id = next_id++;
+            f.instances.push_back(stalk);
+        }
+        for (const PlacedPlant& p : plants) {
+            Instance leaves;
+            leaves.asset = p.asset.leaves;
+            leaves.world_from_object = p.world_from_plant;
+            leaves.instance_id = next_id++;
+            leaves.category = Category::kLeaf;
+            f.instances.push_back(leaves);
+        }
+        if (assets.Ground()) {
+            Instance g;
+            g.asset = assets.Ground();
+            g.world_from_object.translation() = Eigen::Vector3d(0, 0, spec.background.ground_height_m);
+            g.instance_id = next_id++;
+            g.category = Category::kGround;
+            f.instances.push_back(g);
+        }
+    };
+    assemble();
+
+    // Occlusion targets: fruit whose hidden share falls outside their group's range are drawn
+    // again, then the frame is measured again, since moving one fruit changes what it hides.
+    if (NeedsVisibility(spec)) {
+        BERRYSYNTH_CHECK(visibility);
+        for (int round = 0;; ++round) {
+            const std::vector<double> visible = visibility(f);
+            BERRYSYNTH_CHECK(visible.size() == fruit.size());
+            std::vector<size_t> outside;
+            for (size_t k = 0; k < fruit.size(); ++k) {
+                const auto& range = fruit[k].spec->occlusion;
+                if (range && (1 - visible[k] < range->min || 1 - visible[k] > range->max)) outside.push_back(k);
+            }
+            if (outside.empty()) break;
+            if (round == kOcclusionRounds) {
+                const OcclusionRange& range = *fruit[outside.front()].spec->occlusion;
+                ThrowAt(range.loc, "frame " + std::to_string(frame_index) + ": " + std::to_string(outside.size()) +
+                                       " fruit stay outside occlusion [" + ShortNumber(range.min) + ", " + ShortNumber(range.max) +
+                                       "] after " + std::to_string(kOcclusionRounds) +
+                                       " re-placements; widen the range, or move the fruit or the occluders so such occlusion is common");
+            }
+            for (size_t k : outside) place(k);
+            assemble();
+        }
     }
     return f;
+}
+
+bool NeedsVisibility(const SceneSpec& spec) {
+    return std::any_of(spec.fruit.begin(), spec.fruit.end(), [](const FruitSpec& f) { return f.occlusion.has_value(); });
 }
 
 void GenerateVariants(const SceneSpec& spec, const AssetLibrary& assets, int threads) {

@@ -7,6 +7,8 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "exporters/render_job.h"
+#include "renderer/renderer.h"
 #include "scene/error.h"
 #include "scene/mesh_writer.h"
 #include "scene/sampler.h"
@@ -47,7 +49,12 @@ Command AddExportFrameCommand(CLI::App& app) {
                     ThrowBadInput("--frame " + std::to_string(args->frame) + " is past the spec's last frame " + std::to_string(spec.frames - 1));
                 }
                 const scene::AssetLibrary assets(spec);
-                const scene::FrameDescription frame = scene::SampleFrame(spec, assets, args->frame);
+                // A renderer only where fruit[].occlusion targets need the frame measured.
+                const bool targets = scene::NeedsVisibility(spec);
+                std::optional<renderer::Renderer> renderer;
+                std::optional<renderer::RenderedFrame> measured;
+                if (targets) renderer.emplace(1);
+                const scene::FrameDescription frame = scene::SampleFrame(spec, assets, args->frame, targets ? exporters::Visibility(*renderer, measured) : scene::FruitVisibility{});
                 std::error_code error;
                 fs::create_directories(args->out, error);
                 if (error) ThrowIo("cannot create " + args->out.string() + ": " + error.message());

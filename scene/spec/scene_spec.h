@@ -102,6 +102,11 @@ struct OrientationSpec {
     FileLoc loc;
 };
 
+struct OcclusionRange {
+    double min = 0, max = 1;
+    FileLoc loc;
+};
+
 // A group of `count` fruit drawn alike: a mesh file or procedural berries.
 struct FruitSpec {
     Scalar count = Scalar::Constant(1);
@@ -116,6 +121,9 @@ struct FruitSpec {
     bool on_plants = false;       // `position: on_plants`: hang from the plants' truss points
     OrientationSpec orientation;
     Scalar spin_deg = Scalar::Constant(0);  // rotation about the stem-to-tip axis
+    // `occlusion: [min, max]`: each fruit of the group is re-placed until the share of its
+    // in-image silhouette hidden by other things (1 - visib_fract) lies in this range.
+    std::optional<OcclusionRange> occlusion;
     FileLoc loc;
 };
 

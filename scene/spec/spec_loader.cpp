@@ -503,7 +503,7 @@ OrientationSpec ReadOrientation(const Reader& r, const YAML::Node& fruit) {
 }
 
 FruitSpec ReadFruit(const Reader& r, const YAML::Node& node) {
-    r.ExpectMap(node, "fruit[]", {"count", "mesh", "stem", "tip", "scale", "procedural", "position", "direction", "orientation", "spin_deg"});
+    r.ExpectMap(node, "fruit[]", {"count", "mesh", "stem", "tip", "scale", "procedural", "position", "direction", "orientation", "spin_deg", "occlusion"});
     FruitSpec f;
     f.loc = r.Loc(node);
     if (node["count"]) {
@@ -538,6 +538,11 @@ FruitSpec ReadFruit(const Reader& r, const YAML::Node& node) {
     }
     f.orientation = ReadOrientation(r, node);
     if (node["spin_deg"]) f.spin_deg = r.Distribution(node["spin_deg"], "fruit[].spin_deg");
+    if (const YAML::Node range = node["occlusion"]) {
+        if (!range.IsSequence() || range.size() != 2) r.Fail(range, "fruit[].occlusion must be [min, max], fractions of the fruit hidden (0 to 1)");
+        f.occlusion = OcclusionRange{r.Number(range[0], "fruit[].occlusion", 0, 1), r.Number(range[1], "fruit[].occlusion", 0, 1), r.Loc(range)};
+        if (f.occlusion->min > f.occlusion->max) r.Fail(range, "fruit[].occlusion min is above max; swap them");
+    }
     return f;
 }
 
