@@ -20,35 +20,41 @@ fruit:
     stem: [0, 0, 0]
     tip: [0, 0, -0.033]
     position: [{uniform: [-0.082, -0.058]}, {uniform: [-0.015, 0.015]}, {uniform: [0.023, 0.047]}]
-    direction: [{normal: {mean: 0, std: 1}}, {normal: {mean: 0, std: 1}}, {normal: {mean: -0.35, std: 1}}]
+    # Uniform on the sphere except two held-out regions of the camera-frame state space (about
+    # 9 % of it); test.yaml draws from the whole sphere, so its error map shows them.
+    orientation: &held_out
+      uniform:
+        exclude:
+          - {azimuth_deg: [15, 75], elevation_deg: [10, 45]}
+          - {azimuth_deg: [-165, -105], elevation_deg: [-50, -15]}
     spin_deg: {uniform: [0, 360]}
   - mesh: meshes/berry_globose.ply
     stem: [0, 0, 0]
     tip: [0, 0, -0.02565]
     position: [{uniform: [-0.012, 0.012]}, {uniform: [-0.015, 0.015]}, {uniform: [0.023, 0.047]}]
-    direction: [{normal: {mean: 0, std: 1}}, {normal: {mean: 0, std: 1}}, {normal: {mean: -0.35, std: 1}}]
+    orientation: *held_out
     spin_deg: {uniform: [0, 360]}
   - mesh: meshes/berry_cordate.ply
     stem: [0, 0, 0]
     tip: [0, 0, -0.03795]
     position: [{uniform: [0.058, 0.082]}, {uniform: [-0.015, 0.015]}, {uniform: [0.023, 0.047]}]
-    direction: [{normal: {mean: 0, std: 1}}, {normal: {mean: 0, std: 1}}, {normal: {mean: -0.35, std: 1}}]
+    orientation: *held_out
     spin_deg: {uniform: [0, 360]}
   - mesh: meshes/berry_long_conical.ply
     stem: [0, 0, 0]
     tip: [0, 0, -0.0364]
     position: [{uniform: [-0.082, -0.058]}, {uniform: [-0.015, 0.015]}, {uniform: [-0.047, -0.023]}]
-    direction: [{normal: {mean: 0, std: 1}}, {normal: {mean: 0, std: 1}}, {normal: {mean: -0.35, std: 1}}]
+    orientation: *held_out
     spin_deg: {uniform: [0, 360]}
   - mesh: meshes/berry_wedged.ply
     stem: [0, 0, 0]
     tip: [0, 0, -0.0372]
     position: [{uniform: [-0.012, 0.012]}, {uniform: [-0.015, 0.015]}, {uniform: [-0.047, -0.023]}]
-    direction: [{normal: {mean: 0, std: 1}}, {normal: {mean: 0, std: 1}}, {normal: {mean: -0.35, std: 1}}]
+    orientation: *held_out
     spin_deg: {uniform: [0, 360]}
   - mesh: meshes/berry_biconical.ply
     stem: [0, 0, 0]
     tip: [0, 0, -0.0377]
     position: [{uniform: [0.058, 0.082]}, {uniform: [-0.015, 0.015]}, {uniform: [-0.047, -0.023]}]
-    direction: [{normal: {mean: 0, std: 1}}, {normal: {mean: 0, std: 1}}, {normal: {mean: -0.35, std: 1}}]
+    orientation: *held_out
     spin_deg: {uniform: [0, 360]}

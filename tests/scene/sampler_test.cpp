@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "tests/test_paths.h"
 
 namespace berrysynth::scene {
@@ -40,6 +43,41 @@ TEST(SamplerTest, BerriesOnPlantsHangOnRisingStalksClearOfTheLeaves) {
             EXPECT_GT(highest, stem.z() + 0.01) << "frame " << frame_index << " fruit " << k;
         }
     }
+}
+
+
+// The paper's protocol holds orientations out of training: no fruit of scenes/paper/train.yaml
+// points into its exclude regions (camera-frame azimuth/elevation, DATASET.md), and the test
+// spec, drawn from the whole sphere, does have fruit there.
+TEST(SamplerTest, PaperTrainingSetHoldsTheExcludedOrientationsOut) {
+    const auto in_held_out = [](const FrameDescription& f, const Instance& inst) {
+        const Eigen::Vector3d v = (f.world_from_camera.linear().transpose() * inst.world_from_object.linear() *
+                                   (inst.asset->axis->tip - inst.asset->axis->stem).cast<double>()).normalized();
+        const double azimuth = std::atan2(v.x(), -v.z()) * 180 / std::numbers::pi;
+        const double elevation = std::asin(-v.y()) * 180 / std::numbers::pi;
+        return (azimuth >= 15 && azimuth <= 75 && elevation >= 10 && elevation <= 45) ||
+               (azimuth >= -165 && azimuth <= -105 && elevation >= -50 && elevation <= -15);
+    };
+    const auto count_held_out = [&](const char* name, int64_t* fruit) {
+        const SceneSpec spec = LoadSceneSpec(testing::SourceDir() / name);
+        const AssetLibrary assets(spec);
+        int64_t held_out = 0;
+        for (int64_t i = 0; i < spec.frames; ++i) {
+            const FrameDescription f = SampleFrame(spec, assets, i);
+            for (const Instance& inst : f.instances) {
+                if (inst.category != Category::kFruit) continue;
+                ++*fruit;
+                held_out += in_held_out(f, inst);
+            }
+        }
+        return held_out;
+    };
+    int64_t train_fruit = 0, test_fruit = 0;
+    EXPECT_EQ(count_held_out("scenes/paper/train.yaml", &train_fruit), 0);
+    EXPECT_EQ(train_fruit, 3120);
+    // About 9 % of the sphere: 102 test fruit should have about 9 there.
+    EXPECT_GE(count_held_out("scenes/paper/test.yaml", &test_fruit), 4);
+    EXPECT_EQ(test_fruit, 102);
 }
 
 }  // namespace
