@@ -84,6 +84,20 @@ Evaluation Evaluate(const OrientationModel& model, const SampleSet& set, int thr
         e.errors_deg.push_back(AngularErrorDeg(e.predicted[i], set.samples[i].stem_to_tip));
     }
     e.summary = Summarise(e.errors_deg);
+    const Coverage& coverage = model.info().coverage;
+    std::vector<double> uncovered, covered;
+    std::array<std::vector<double>, kVisibilityEdges.size() - 1> by_visibility;
+    for (size_t i = 0; i < set.samples.size(); ++i) {
+        const Sample& s = set.samples[i];
+        const bool seen = coverage.Count(Coverage::AzimuthBin(s.azimuth_deg), Coverage::ElevationBin(s.elevation_deg)) > 0;
+        (seen ? covered : uncovered).push_back(e.errors_deg[i]);
+        size_t bin = 0;
+        while (bin + 2 < kVisibilityEdges.size() && s.visib_fract >= kVisibilityEdges[bin + 1]) ++bin;
+        by_visibility[bin].push_back(e.errors_deg[i]);
+    }
+    e.uncovered = Summarise(uncovered);
+    e.covered = Summarise(covered);
+    for (size_t b = 0; b < by_visibility.size(); ++b) e.by_visibility[b] = Summarise(by_visibility[b]);
     if (!set.samples.empty()) e.speed = MeasureSpeed(model, set, threads);
     return e;
 }
@@ -106,6 +120,15 @@ void WriteEvaluation(const fs::path& dir, const OrientationModel& model, const S
 
     const ModelInfo& info = model.info();
     const ErrorSummary& s = evaluation.summary;
+    const auto part = [](const ErrorSummary& p) {
+        return p.n == 0 ? json{{"n", 0}} : json{{"n", p.n}, {"mean_deg", p.mean_deg}, {"median_deg", p.median_deg}};
+    };
+    json by_visibility = json::array();
+    for (size_t b = 0; b < evaluation.by_visibility.size(); ++b) {
+        json bin = part(evaluation.by_visibility[b]);
+        bin["visib_fract"] = {kVisibilityEdges[b], kVisibilityEdges[b + 1]};
+        by_visibility.push_back(bin);
+    }
     const json metrics = {
         {"n", s.n},
         {"mean_deg", s.mean_deg},
@@ -113,6 +136,9 @@ void WriteEvaluation(const fs::path& dir, const OrientationModel& model, const S
         {"p90_deg", s.p90_deg},
         {"acc_10deg", s.acc_10deg},
         {"acc_20deg", s.acc_20deg},
+        {"uncovered", part(evaluation.uncovered)},
+        {"covered", part(evaluation.covered)},
+        {"by_visib_fract", by_visibility},
         {"ms_per_sample_batch1", evaluation.speed.ms_per_sample_batch1},
         {"samples_per_s_batch64", evaluation.speed.samples_per_s_batch64},
         {"threads_batch1", evaluation.speed.threads_batch1},

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <filesystem>
 #include <vector>
 
@@ -25,10 +26,18 @@ struct SpeedReport {
 // Leaves the torch thread count at threads_batch64.
 SpeedReport MeasureSpeed(const OrientationModel& model, const SampleSet& set, int threads_batch64);
 
+// visib_fract bins of Evaluation::by_visibility: [0, 0.5), [0.5, 0.7), [0.7, 0.9), [0.9, 1].
+inline constexpr std::array<double, 5> kVisibilityEdges{0, 0.5, 0.7, 0.9, 1};
+
 struct Evaluation {
     std::vector<Eigen::Vector3d> predicted;  // camera frame, unit, one per sample
     std::vector<double> errors_deg;
     ErrorSummary summary;
+    // Fruit whose azimuth/elevation bin held no training label (held-out orientations, or
+    // ones the training set just missed), and the others.
+    ErrorSummary uncovered, covered;
+    // By the fruit's visib_fract, in the bins of kVisibilityEdges (occlusion by leaves).
+    std::array<ErrorSummary, kVisibilityEdges.size() - 1> by_visibility;
     SpeedReport speed;
 };
 

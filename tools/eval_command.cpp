@@ -45,6 +45,8 @@ Command AddEvalCommand(CLI::App& app) {
                     estimator::ModalityName(info.config.modality).c_str(), s.n, s.mean_deg,
                     s.median_deg, s.p90_deg, 100 * s.acc_10deg, 100 * s.acc_20deg,
                     e.speed.ms_per_sample_batch1, e.speed.samples_per_s_batch64);
+                std::printf("  orientations without training labels: n %zu  mean %.1f deg;  the others: n %zu  mean %.1f deg\n",
+                            e.uncovered.n, e.uncovered.mean_deg, e.covered.n, e.covered.mean_deg);
                 std::fprintf(stderr, "berrysynth: evaluation written to %s\n", args->out.c_str());
             }
             return 0;

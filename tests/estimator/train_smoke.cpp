@@ -62,6 +62,11 @@ TEST(EstimatorSmokeTest, RenderTrainEvalPredict) {
     }
     EXPECT_EQ(metrics["modality"], "rgbd");
     EXPECT_GT(metrics["n"].get<int>(), 200);
+    // The parts of the test set split it whole: by training coverage, and by visibility.
+    EXPECT_EQ(metrics["uncovered"]["n"].get<int>() + metrics["covered"]["n"].get<int>(), metrics["n"].get<int>());
+    int by_visibility = 0;
+    for (const json& bin : metrics["by_visib_fract"]) by_visibility += bin["n"].get<int>();
+    EXPECT_EQ(by_visibility, metrics["n"].get<int>());
     const json predictions = ReadJson(eval / "predictions.json");
     ASSERT_EQ(predictions.size(), metrics["n"].get<size_t>());
     for (const json& p : predictions) {
