@@ -131,14 +131,25 @@ AssetLibrary::AssetLibrary(const SceneSpec& spec) {
             continue;
         }
         char key[512];
-        std::snprintf(key, sizeof key, "|%.17g|%.17g,%.17g,%.17g|%.17g,%.17g,%.17g", f.scale, f.stem.x(), f.stem.y(),
-                      f.stem.z(), f.tip.x(), f.tip.y(), f.tip.z());
+        if (f.axis) {
+            std::snprintf(key, sizeof key, "|%.17g|%.17g,%.17g,%.17g|%.17g,%.17g,%.17g", f.scale, f.axis->stem.x(), f.axis->stem.y(),
+                          f.axis->stem.z(), f.axis->tip.x(), f.axis->tip.y(), f.axis->tip.z());
+        } else {
+            std::snprintf(key, sizeof key, "|%.17g|file axis", f.scale);
+        }
         auto& slot = loaded[f.mesh.string() + key];
         if (!slot) {
-            Mesh mesh = LoadMesh(f.mesh, f.mesh_loc);
+            MeshFile file = LoadMesh(f.mesh, f.mesh_loc);
+            // The spec's axis overrides the file's nodes: it corrects a file without editing it.
+            if (f.axis) {
+                file.stem = f.axis->stem.cast<float>();
+                file.tip = f.axis->tip.cast<float>();
+            } else if (!file.stem) {
+                ThrowAt(f.mesh_loc, "mesh '" + f.mesh.string() + "' has no empty nodes named 'stem' and 'tip'; give the fruit axis as fruit[].stem and fruit[].tip (berrysynth inspect suggests them)");
+            }
             const float s = static_cast<float>(f.scale);
-            for (Eigen::Vector3f& p : mesh.positions) p *= s;
-            slot = std::make_shared<const Asset>(MakeFruitAsset(std::move(mesh), f.stem.cast<float>() * s, f.tip.cast<float>() * s, f.mesh_as_written));
+            for (Eigen::Vector3f& p : file.mesh.positions) p *= s;
+            slot = std::make_shared<const Asset>(MakeFruitAsset(std::move(file.mesh), *file.stem * s, *file.tip * s, f.mesh_as_written));
         }
         mesh_fruit_.push_back(slot);
     }

@@ -7,8 +7,16 @@
 
 #include <assimp/Importer.hpp>
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <string_view>
+#include <vector>
 
 namespace berrysynth::scene {
 namespace {
@@ -17,15 +25,72 @@ namespace {
 // below): ReadFile and ApplyPostProcessing swallow the exception it throws and return no scene.
 thread_local std::string failed_assimp_check;
 
-// Colours in mesh files are sRGB by convention; the renderer shades in linear RGB.
+// Colours in mesh files are sRGB by convention, except glTF's vertex colours and base colour
+// factor, which its specification makes linear (its textures are sRGB); the renderer shades in
+// linear RGB.
 Eigen::Vector3f Linear(float r, float g, float b) { return SrgbToLinear(Eigen::Vector3f(r, g, b)); }
+Eigen::Vector3f FileColor(float r, float g, float b, bool linear) { return linear ? Eigen::Vector3f(r, g, b) : Linear(r, g, b); }
 
-Eigen::Vector3f MaterialColor(const aiScene* scene, const aiMesh* mesh) {
+Eigen::Vector3f MaterialColor(const aiScene* scene, const aiMesh* mesh, bool linear) {
     aiColor4D diffuse(0.6f, 0.6f, 0.6f, 1.0f);
     if (mesh->mMaterialIndex < scene->mNumMaterials) {
         scene->mMaterials[mesh->mMaterialIndex]->Get(AI_MATKEY_COLOR_DIFFUSE, diffuse);
     }
-    return Linear(diffuse.r, diffuse.g, diffuse.b);
+    return FileColor(diffuse.r, diffuse.g, diffuse.b, linear);
+}
+
+// The diffuse texture of a material as 8-bit BGR, or an empty image if it names none. An embedded
+// texture ("*0" in glTF/GLB, FBX) comes from the scene, any other path from beside the mesh file.
+cv::Mat DiffuseTexture(const aiScene* scene, const aiMaterial* material, const std::filesystem::path& mesh_path,
+                       const std::string& where) {
+    aiString name;
+    if (material->GetTexture(aiTextureType_DIFFUSE, 0, &name) != AI_SUCCESS) return {};
+    cv::Mat image;
+    if (const aiTexture* t = scene->GetEmbeddedTexture(name.C_Str())) {
+        if (t->mHeight == 0) {  // compressed (PNG, JPEG): mWidth is the byte count
+            image = cv::imdecode(cv::Mat(1, static_cast<int>(t->mWidth), CV_8UC1, t->pcData), cv::IMREAD_COLOR);
+        } else {  // raw aiTexel rows: b, g, r, a
+            const cv::Mat bgra(static_cast<int>(t->mHeight), static_cast<int>(t->mWidth), CV_8UC4, t->pcData);
+            image.create(bgra.size(), CV_8UC3);
+            const int from_to[] = {0, 0, 1, 1, 2, 2};
+            cv::mixChannels(&bgra, 1, &image, 1, from_to, 3);
+        }
+    } else {
+        std::string relative = name.C_Str();
+        std::replace(relative.begin(), relative.end(), '\\', '/');  // Windows exporters write backslashes
+        const std::filesystem::path file = mesh_path.parent_path() / relative;
+        if (std::filesystem::is_regular_file(file)) image = cv::imread(file.string(), cv::IMREAD_COLOR);
+    }
+    if (image.empty()) {
+        ThrowBadInput(where + ": its texture '" + name.C_Str() + "' cannot be read; put the image beside the mesh (paths are relative to it) or remove it from the material");
+    }
+    return image;
+}
+
+// Nearest texel at (u, v), repeating outside [0, 1]; assimp puts v = 0 at the image's bottom row.
+Eigen::Vector3f SampleTexture(const cv::Mat& bgr, float u, float v) {
+    const auto wrap = [](float t, int n) {
+        const int i = static_cast<int>(std::floor((t - std::floor(t)) * n));
+        return std::clamp(i, 0, n - 1);
+    };
+    const cv::Vec3b c = bgr.at<cv::Vec3b>(wrap(1.0f - v, bgr.rows), wrap(u, bgr.cols));
+    return Linear(c[2] / 255.0f, c[1] / 255.0f, c[0] / 255.0f);
+}
+
+// Origins of the empty nodes named `name`, in the file's root frame.
+void FindEmptyNodes(const aiNode* node, const aiMatrix4x4& parent, const char* name, std::vector<Eigen::Vector3f>& found) {
+    const aiMatrix4x4 global = parent * node->mTransformation;
+    if (node->mNumMeshes == 0 && std::string_view(node->mName.C_Str()) == name) found.emplace_back(global.a4, global.b4, global.c4);
+    for (unsigned i = 0; i < node->mNumChildren; ++i) FindEmptyNodes(node->mChildren[i], global, name, found);
+}
+
+std::optional<Eigen::Vector3f> AxisNode(const aiScene* scene, const char* name, const std::string& where) {
+    std::vector<Eigen::Vector3f> found;
+    FindEmptyNodes(scene->mRootNode, aiMatrix4x4(), name, found);
+    if (found.size() > 1) ThrowBadInput(where + ": has " + std::to_string(found.size()) + " empty nodes named '" + name + "'; keep one");
+    if (found.empty()) return std::nullopt;
+    if (!found[0].allFinite()) ThrowBadInput(where + ": the '" + name + "' node's position is not finite; repair the file");
+    return found[0];
 }
 
 }  // namespace
@@ -45,7 +110,7 @@ void aiAssertViolation(const char* expression, const char* file, int line) {
 
 namespace berrysynth::scene {
 
-Mesh LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
+MeshFile LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
     const std::string where = named_at.ToString() + ": mesh '" + path.string() + "'";
     // assimp 5.2's PLY reader never returns on a header without end_header (or on any garbage
     // named .ply), so such a file is refused before assimp sees it.
@@ -57,11 +122,27 @@ Mesh LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
         if (head.rfind("ply", 0) != 0 || head.find("\nend_header") == std::string::npos) {
             ThrowBadInput(where + ": is not a PLY file (no 'ply' line first or no 'end_header' line); re-export it");
         }
+        // assimp 5.2 drops colours given per face and would render the mesh white.
+        std::istringstream header(head.substr(0, head.find("\nend_header")));
+        std::string line, element;
+        while (std::getline(header, line)) {
+            std::istringstream words(line);
+            std::string keyword, type, name;
+            words >> keyword;
+            if (keyword == "element") words >> element;
+            if (keyword != "property" || element != "face") continue;
+            words >> type >> name;
+            if (name == "red" || name == "green" || name == "blue" || name == "diffuse_red") {
+                ThrowBadInput(where + ": has colours per face, which berrysynth cannot read; move them to the vertices (MeshLab: Filters > Color Creation and Processing > Transfer Color: Face to Vertex)");
+            }
+        }
     }
     Assimp::Importer importer;
     // PreTransformVertices flattens the node hierarchy with its transforms; points and lines
     // are dropped by SortByPType + the ignore flags.
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+    // COLLADA nodes are named by their name attribute (what modelling tools show), not their id.
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_USE_COLLADA_NAMES, true);
     const std::string reexport = "; re-export it as OBJ, PLY, STL, DAE, glTF or FBX with triangle faces and finite vertex positions";
     failed_assimp_check.clear();
     const auto unreadable = [&] {
@@ -82,16 +163,43 @@ Mesh LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
             }
         }
     }
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (ext == ".dae") {
+        // assimp turns every COLLADA file Y-up (Z_UP: (x, y, z) -> (x, z, -y)) in the root node;
+        // a turn of +90 degrees about X undoes that for Z_UP and makes Y_UP files Z-up, as Gazebo
+        // does. The importer lets its scene be edited before post-processing.
+        const aiMatrix4x4 y_up_to_z_up(1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1);
+        aiNode* root = const_cast<aiScene*>(scene)->mRootNode;
+        root->mTransformation = y_up_to_z_up * root->mTransformation;
+    }
+    MeshFile out;
+    // Before PreTransformVertices, which removes the node hierarchy.
+    out.stem = AxisNode(scene, "stem", where);
+    out.tip = AxisNode(scene, "tip", where);
+    if (out.stem.has_value() != out.tip.has_value()) {
+        ThrowBadInput(where + ": has an empty node named '" + (out.stem ? "stem" : "tip") + "' but none named '" + (out.stem ? "tip" : "stem") +
+                      "'; a fruit axis needs both (or give stem and tip in the spec)");
+    }
+    if (out.stem && (*out.tip - *out.stem).norm() <= 1e-6f * std::max(1.0f, out.stem->norm())) {
+        ThrowBadInput(where + ": its 'stem' and 'tip' nodes coincide; they define the fruit's axis");
+    }
     scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                          aiProcess_PreTransformVertices | aiProcess_SortByPType |
                                          aiProcess_GenSmoothNormals | aiProcess_FindInvalidData);
     if (scene == nullptr) ThrowBadInput(unreadable());
-    Mesh out;
+    const bool gltf = ext == ".gltf" || ext == ".glb";
+    std::map<unsigned, cv::Mat> textures;  // by material index
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
         const aiMesh* in = scene->mMeshes[m];
         if (!(in->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
         Mesh part;
-        const Eigen::Vector3f fallback = MaterialColor(scene, in);
+        const Eigen::Vector3f fallback = MaterialColor(scene, in, gltf);
+        const cv::Mat* texture = nullptr;
+        if (in->HasTextureCoords(0) && in->mMaterialIndex < scene->mNumMaterials) {
+            if (!textures.contains(in->mMaterialIndex)) textures[in->mMaterialIndex] = DiffuseTexture(scene, scene->mMaterials[in->mMaterialIndex], path, where);
+            if (!textures[in->mMaterialIndex].empty()) texture = &textures[in->mMaterialIndex];
+        }
         for (unsigned i = 0; i < in->mNumVertices; ++i) {
             const aiVector3D& v = in->mVertices[i];
             // The file's node transforms can still overflow finite vertices.
@@ -100,20 +208,26 @@ Mesh LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
             }
             part.positions.emplace_back(v.x, v.y, v.z);
             part.normals.push_back(in->HasNormals() ? Eigen::Vector3f(in->mNormals[i].x, in->mNormals[i].y, in->mNormals[i].z) : Eigen::Vector3f::UnitZ());
-            part.colors.push_back(in->HasVertexColors(0) ? Linear(in->mColors[0][i].r, in->mColors[0][i].g, in->mColors[0][i].b) : fallback);
-            if (in->HasTextureCoords(0)) part.uvs.emplace_back(in->mTextureCoords[0][i].x, in->mTextureCoords[0][i].y);
+            Eigen::Vector3f color = in->HasVertexColors(0) ? FileColor(in->mColors[0][i].r, in->mColors[0][i].g, in->mColors[0][i].b, gltf) : fallback;
+            if (in->HasTextureCoords(0)) {
+                part.uvs.emplace_back(in->mTextureCoords[0][i].x, in->mTextureCoords[0][i].y);
+                // The MTL and glTF rule: the texture multiplies the diffuse colour.
+                if (texture != nullptr) color = color.cwiseProduct(SampleTexture(*texture, part.uvs.back().x(), part.uvs.back().y()));
+            }
+            part.colors.push_back(color);
         }
         for (unsigned f = 0; f < in->mNumFaces; ++f) {
             const aiFace& face = in->mFaces[f];
             if (face.mNumIndices != 3) continue;
             part.triangles.emplace_back(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
         }
-        out.Append(part);
+        out.mesh.Append(part);
     }
-    if (out.triangles.empty()) ThrowBadInput(where + ": has no triangles; export the surface, not just points or lines");
+    if (out.mesh.triangles.empty()) ThrowBadInput(where + ": has no triangles; export the surface, not just points or lines");
     double area = 0;
-    for (const Eigen::Vector3i& t : out.triangles) {
-        area += (out.positions[t[1]] - out.positions[t[0]]).cross(out.positions[t[2]] - out.positions[t[0]]).norm();
+    for (const Eigen::Vector3i& t : out.mesh.triangles) {
+        const std::vector<Eigen::Vector3f>& x = out.mesh.positions;
+        area += (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).norm();
     }
     if (!(area > 0)) ThrowBadInput(where + ": all triangles have zero area; re-export the surface with its real vertex positions");
     return out;

@@ -13,6 +13,10 @@
 
 #include "scene/error.h"
 
+#include <assimp/scene.h>
+
+#include <assimp/Exporter.hpp>
+
 namespace berrysynth::scene {
 namespace {
 
@@ -145,6 +149,81 @@ void WriteObj(const Mesh& mesh, const std::filesystem::path& path) {
         text += line;
     }
     WriteAtomically(path, text, {});
+}
+
+void WriteGlb(const Mesh& mesh, const std::filesystem::path& path,
+              const std::vector<std::pair<std::string, Eigen::Vector3f>>& empty_nodes) {
+    CheckMesh(mesh);
+    // aiScene's destructor frees everything hung on it below.
+    aiScene scene;
+    scene.mRootNode = new aiNode("berrysynth");
+    scene.mNumMaterials = 1;
+    scene.mMaterials = new aiMaterial*[1]{new aiMaterial};
+    const aiString material_name("berrysynth");
+    scene.mMaterials[0]->AddProperty(&material_name, AI_MATKEY_NAME);
+    scene.mNumMeshes = 1;
+    scene.mMeshes = new aiMesh*[1]{new aiMesh};
+    aiMesh& m = *scene.mMeshes[0];
+    m.mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+    m.mNumVertices = static_cast<unsigned>(mesh.positions.size());
+    m.mVertices = new aiVector3D[m.mNumVertices];
+    m.mNormals = new aiVector3D[m.mNumVertices];
+    m.mColors[0] = new aiColor4D[m.mNumVertices];
+    if (!mesh.uvs.empty()) {
+        m.mTextureCoords[0] = new aiVector3D[m.mNumVertices];
+        m.mNumUVComponents[0] = 2;
+    }
+    for (unsigned i = 0; i < m.mNumVertices; ++i) {
+        const Eigen::Vector3f &p = mesh.positions[i], &n = mesh.normals[i], &c = mesh.colors[i];
+        m.mVertices[i] = aiVector3D(p.x(), p.y(), p.z());
+        m.mNormals[i] = aiVector3D(n.x(), n.y(), n.z());
+        m.mColors[0][i] = aiColor4D(c.x(), c.y(), c.z(), 1);
+        if (!mesh.uvs.empty()) m.mTextureCoords[0][i] = aiVector3D(mesh.uvs[i].x(), mesh.uvs[i].y(), 0);
+    }
+    m.mNumFaces = static_cast<unsigned>(mesh.triangles.size());
+    m.mFaces = new aiFace[m.mNumFaces];
+    for (unsigned f = 0; f < m.mNumFaces; ++f) {
+        m.mFaces[f].mNumIndices = 3;
+        m.mFaces[f].mIndices = new unsigned[3];
+        for (int k = 0; k < 3; ++k) m.mFaces[f].mIndices[k] = static_cast<unsigned>(mesh.triangles[f][k]);
+    }
+    aiNode* body = new aiNode("body");
+    body->mNumMeshes = 1;
+    body->mMeshes = new unsigned[1]{0};
+    std::vector<aiNode*> children{body};
+    for (const auto& [name, at] : empty_nodes) {
+        aiNode* node = new aiNode(name);
+        node->mTransformation.a4 = at.x();
+        node->mTransformation.b4 = at.y();
+        node->mTransformation.c4 = at.z();
+        children.push_back(node);
+    }
+    scene.mRootNode->addChildren(static_cast<unsigned>(children.size()), children.data());
+    std::filesystem::path tmp = path;
+    tmp += ".tmp";
+    Assimp::Exporter exporter;
+    if (exporter.Export(&scene, "glb2", tmp.string()) != AI_SUCCESS) {
+        std::error_code ignored;
+        std::filesystem::remove(tmp, ignored);
+        Fail(path, exporter.GetErrorString());
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) Fail(path, ec.message());
+}
+
+void WriteMeshFile(const Mesh& mesh, const std::filesystem::path& path,
+                   const std::vector<std::pair<std::string, Eigen::Vector3f>>& empty_nodes) {
+    const std::string ext = path.extension().string();
+    if (ext == ".ply") {
+        WritePly(mesh, path);
+    } else if (ext == ".obj") {
+        WriteObj(mesh, path);
+    } else if (ext == ".glb") {
+        WriteGlb(mesh, path, empty_nodes);
+    } else {
+        ThrowBadInput(path.string() + ": unsupported extension '" + ext + "' (use .ply, .obj or .glb)");
+    }
 }
 
 }  // namespace berrysynth::scene

@@ -5,7 +5,11 @@
 // "cannot write <path>: <reason>".
 #pragma once
 
+#include <Eigen/Core>
 #include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "scene/mesh.h"
 
@@ -20,5 +24,16 @@ void WritePly(const Mesh& mesh, const std::filesystem::path& path, double scale 
 // Wavefront OBJ: "v x y z r g b" (colours sRGB-encoded in [0, 1], the MeshLab convention), "vn",
 // "vt" when the mesh has UVs, and "f" with 1-based v/vt/vn (v//vn without UVs). No material file.
 void WriteObj(const Mesh& mesh, const std::filesystem::path& path);
+
+// Binary glTF 2.0 (through assimp's exporter): positions, normals, linear vertex colours
+// (COLOR_0, as glTF specifies), UVs when present, one material; plus an empty node per entry of
+// `empty_nodes` at that position (make-berry's "stem" and "tip", which LoadMesh reads back).
+void WriteGlb(const Mesh& mesh, const std::filesystem::path& path,
+              const std::vector<std::pair<std::string, Eigen::Vector3f>>& empty_nodes = {});
+
+// One of the three by the extension of `path` (.ply, .obj, .glb; `empty_nodes` only reach a GLB).
+// Any other extension is bad input: "<path>: unsupported extension '<ext>' (use .ply, .obj or .glb)".
+void WriteMeshFile(const Mesh& mesh, const std::filesystem::path& path,
+                   const std::vector<std::pair<std::string, Eigen::Vector3f>>& empty_nodes = {});
 
 }  // namespace berrysynth::scene

@@ -29,6 +29,8 @@ Command AddTrainCommand(CLI::App& app);
 Command AddEvalCommand(CLI::App& app);
 Command AddPredictCommand(CLI::App& app);
 Command AddMakeBerryCommand(CLI::App& app);
+Command AddMakePlantCommand(CLI::App& app);
+Command AddInspectCommand(CLI::App& app);
 Command AddMergeCommand(CLI::App& app);
 Command AddStatsCommand(CLI::App& app);
 Command AddPreviewCommand(CLI::App& app);

@@ -63,6 +63,8 @@ int main(int argc, char** argv) {
         tools::AddRenderCommand(app),
         tools::AddValidateCommand(app),
         tools::AddMakeBerryCommand(app),
+        tools::AddMakePlantCommand(app),
+        tools::AddInspectCommand(app),
         tools::AddMergeCommand(app),
         tools::AddStatsCommand(app),
         tools::AddPreviewCommand(app),

@@ -18,8 +18,8 @@ Command AddMakeBerryCommand(CLI::App& app) {
         bool with_peduncle = false;
     };
     auto args = std::make_shared<Args>();
-    CLI::App* sub = app.add_subcommand("make-berry", "Write a procedural strawberry mesh (PLY or OBJ) and print its stem and tip");
-    sub->add_option("-o,--out", args->out, "Output mesh: .ply or .obj")->required();
+    CLI::App* sub = app.add_subcommand("make-berry", "Write a procedural strawberry mesh (PLY, OBJ or GLB with stem and tip nodes) and print its stem and tip");
+    sub->add_option("-o,--out", args->out, "Output mesh: .ply, .obj or .glb")->required();
     sub->add_option("--shape", args->shape, "conical, long_conical, globose, cordate, biconical, wedged, ovoid, oblate");
     sub->add_option("--seed", args->p.seed, "Seed of the random details");
     sub->add_option("--width-mm", args->width_mm, "Largest diameter (default: the shape's typical value)");
@@ -36,14 +36,8 @@ Command AddMakeBerryCommand(CLI::App& app) {
                 if (args->width_mm > 0) p.width_m = args->width_mm / 1000;
                 scene::Strawberry berry = scene::GenerateStrawberry(p);
                 if (args->with_peduncle) berry.fruit.Append(berry.peduncle);
-                const std::string ext = args->out.extension().string();
-                if (ext == ".ply") {
-                    scene::WritePly(berry.fruit, args->out);
-                } else if (ext == ".obj") {
-                    scene::WriteObj(berry.fruit, args->out);
-                } else {
-                    ThrowBadInput(args->out.string() + ": unsupported extension '" + ext + "' (use .ply or .obj)");
-                }
+                // A GLB also holds the axis, as the empty nodes "stem" and "tip" a spec reads.
+                scene::WriteMeshFile(berry.fruit, args->out, {{"stem", berry.stem}, {"tip", berry.tip}});
                 const auto vec = [](const Eigen::Vector3f& v) { return std::vector<double>{v.x(), v.y(), v.z()}; };
                 std::cout << nlohmann::ordered_json{{"mesh", args->out.string()}, {"shape", scene::ShapeName(*shape)},
                                                     {"seed", p.seed}, {"stem", vec(berry.stem)}, {"tip", vec(berry.tip)},

@@ -113,8 +113,13 @@ struct FruitSpec {
     std::filesystem::path mesh;  // resolved against the spec's folder; empty for procedural
     std::string mesh_as_written;  // as the spec names it: recorded in annotations
     FileLoc mesh_loc;  // the `mesh:` value: where errors in the mesh file point
-    Eigen::Vector3d stem{0, 0, 0};  // mesh coordinates (before scale)
-    Eigen::Vector3d tip{0, 0, -1};
+    // The fruit axis in mesh coordinates (before scale). Unset: the mesh file's empty `stem` and
+    // `tip` nodes give it (scene/mesh_loader.h); set, it overrides them.
+    struct StemTip {
+        Eigen::Vector3d stem;
+        Eigen::Vector3d tip;
+    };
+    std::optional<StemTip> axis;
     double scale = 1.0;           // mesh units to metres
     std::optional<ProceduralBerrySpec> procedural;
     Vec3Spec position;            // world, metres: where the model origin (bbox centre) goes

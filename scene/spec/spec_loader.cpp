@@ -524,9 +524,14 @@ FruitSpec ReadFruit(const Reader& r, const YAML::Node& node) {
         if (!std::filesystem::is_regular_file(f.mesh)) {
             r.Fail(mesh, "mesh file '" + f.mesh_as_written + "' not found (looked for " + f.mesh.string() + "; paths are relative to the spec's folder)");
         }
-        f.stem = r.Vector3(Required(r, node, "stem", "a mesh fruit"), "fruit[].stem");
-        f.tip = r.Vector3(Required(r, node, "tip", "a mesh fruit"), "fruit[].tip");
-        if ((f.tip - f.stem).norm() < 1e-9) r.Fail(node["tip"], "fruit[].tip must differ from fruit[].stem: they define the fruit's axis");
+        // Without both, the mesh file's stem and tip nodes give the axis (checked when it loads).
+        if (node["stem"] || node["tip"]) {
+            const char* given = node["stem"] ? "stem" : "tip";
+            const char* missing = node["stem"] ? "tip" : "stem";
+            if (!node[missing]) r.Fail(node[given], std::string("fruit[].") + given + " needs fruit[]." + missing + " too (or neither: then the mesh file's empty 'stem' and 'tip' nodes give the axis)");
+            f.axis = FruitSpec::StemTip{r.Vector3(node["stem"], "fruit[].stem"), r.Vector3(node["tip"], "fruit[].tip")};
+            if ((f.axis->tip - f.axis->stem).norm() < 1e-9) r.Fail(node["tip"], "fruit[].tip must differ from fruit[].stem: they define the fruit's axis");
+        }
         if (node["scale"]) f.scale = r.Number(node["scale"], "fruit[].scale", 1e-6, 1e6);
     }
     const YAML::Node position = Required(r, node, "position", "a fruit");

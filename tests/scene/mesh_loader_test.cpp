@@ -2,32 +2,358 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <string>
 
+#include "scene/asset_library.h"
+#include "scene/color.h"
+#include "scene/spec/scene_spec.h"
 #include "tests/test_paths.h"
 
 namespace berrysynth::scene {
 namespace {
 
-std::filesystem::path Fixture(const std::string& name) { return testing::SourceDir() / "tests" / "fixtures" / name; }
+namespace fs = std::filesystem;
+
+fs::path Fixture(const std::string& name) { return testing::SourceDir() / "tests" / "fixtures" / name; }
+
+const FileLoc kAt{"spec.yaml", 3, 7};
+
+// Writes `text` as `name` in this test's scratch folder (which it empties) and loads it.
+MeshFile LoadText(const std::string& name, const std::string& text) {
+    const fs::path path = testing::ScratchDir() / name;
+    testing::Spit(path, text);
+    return LoadMesh(path, kAt);
+}
+
+// The message LoadMesh throws for `path`, or "" if it loads.
+std::string LoadError(const fs::path& path) {
+    try {
+        LoadMesh(path, kAt);
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), Error::Kind::kBadInput);
+        EXPECT_EQ(std::string(e.what()).rfind("spec.yaml:3:7: mesh '" + path.string() + "': ", 0), 0u) << e.what();
+        return e.what();
+    }
+    return "";
+}
+
+void ExpectBounds(const Mesh& mesh, const Eigen::Vector3f& min, const Eigen::Vector3f& max) {
+    const Bounds b = ComputeBounds(mesh);
+    EXPECT_TRUE(b.min.isApprox(min, 1e-5f) || (b.min - min).norm() < 1e-6f) << b.min.transpose() << " vs " << min.transpose();
+    EXPECT_TRUE(b.max.isApprox(max, 1e-5f)) << b.max.transpose() << " vs " << max.transpose();
+}
+
+void ExpectNear(const Eigen::Vector3f& actual, const Eigen::Vector3f& expected, float tolerance = 1e-5f) {
+    EXPECT_LT((actual - expected).norm(), tolerance) << actual.transpose() << " vs " << expected.transpose();
+}
+
+// The tetrahedron (0,0,0) (2,0,0) (0,3,0) (0,0,4), outward faces, as every format below holds it.
+const Eigen::Vector3f kTetraMax(2, 3, 4);
+const char* const kTetraFaces[4] = {"0 2 1", "0 1 3", "0 3 2", "1 2 3"};
 
 TEST(MeshLoaderTest, LoadsAnObj) {
-    const Mesh mesh = LoadMesh(Fixture("tetra.obj"), {"spec.yaml", 3, 7});
+    const Mesh mesh = LoadMesh(Fixture("tetra.obj"), kAt).mesh;
     EXPECT_EQ(mesh.positions.size(), 4u);
     EXPECT_EQ(mesh.triangles.size(), 4u);
+}
+
+// A quad whose four corners sit on the four texels of tests/fixtures/texture_2x2.png (top row red,
+// green; bottom row blue, white): the texture becomes the vertex colours, times the MTL's Kd.
+TEST(MeshLoaderTest, ObjWithMtlTakesItsColoursFromTheTexture) {
+    const fs::path dir = testing::ScratchDir();
+    fs::copy_file(Fixture("texture_2x2.png"), dir / "skin.png");
+    testing::Spit(dir / "quad.mtl", "newmtl skin\nKd 1 1 0.5\nmap_Kd skin.png\n");
+    testing::Spit(dir / "quad.obj",
+                  "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                  "vt 0.25 0.75\nvt 0.75 0.75\nvt 0.75 0.25\nvt 0.25 0.25\n"
+                  "usemtl skin\nf 1/1 2/2 3/3 4/4\n");
+    const MeshFile f = LoadMesh(dir / "quad.obj", kAt);
+    ASSERT_EQ(f.mesh.triangles.size(), 2u);  // the quad, triangulated
+    ExpectBounds(f.mesh, {0, 0, 0}, {1, 1, 0});
+    ASSERT_EQ(f.mesh.uvs.size(), 4u);
+    for (size_t i = 0; i < 4; ++i) {
+        const Eigen::Vector3f& p = f.mesh.positions[i];
+        // v = 0.75 is the image's top row (OBJ's v runs upward).
+        const Eigen::Vector3f texel = p.y() < 0.5f ? (p.x() < 0.5f ? Eigen::Vector3f(1, 0, 0) : Eigen::Vector3f(0, 1, 0))
+                                                   : (p.x() < 0.5f ? Eigen::Vector3f(0, 0, 1) : Eigen::Vector3f(1, 1, 1));
+        const float half = SrgbToLinear(0.5f);
+        ExpectNear(f.mesh.colors[i], texel.cwiseProduct(Eigen::Vector3f(1, 1, half)));
+    }
+    EXPECT_FALSE(f.stem.has_value());
+}
+
+TEST(MeshLoaderTest, ObjWhoseTextureIsMissingIsAnErrorNamingTheTexture) {
+    const fs::path dir = testing::ScratchDir();
+    testing::Spit(dir / "quad.mtl", "newmtl skin\nKd 1 1 1\nmap_Kd gone.png\n");
+    testing::Spit(dir / "quad.obj", "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nusemtl skin\nf 1/1 2/2 3/3\n");
+    EXPECT_NE(LoadError(dir / "quad.obj").find("its texture 'gone.png' cannot be read"), std::string::npos);
+}
+
+// A missing MTL is tolerated, as every viewer does: the mesh loads in assimp's default grey.
+TEST(MeshLoaderTest, ObjWithAMissingMtlLoadsGrey) {
+    const MeshFile f = LoadText("tetra.obj", "mtllib nowhere.mtl\nusemtl skin\nv 0 0 0\nv 2 0 0\nv 0 3 0\nv 0 0 4\n"
+                                             "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+    EXPECT_EQ(f.mesh.triangles.size(), 4u);
+    ExpectBounds(f.mesh, {0, 0, 0}, kTetraMax);
+    const Eigen::Vector3f c = f.mesh.colors[0];
+    EXPECT_NEAR(c.x(), c.y(), 1e-6);
+    EXPECT_NEAR(c.y(), c.z(), 1e-6);
+    EXPECT_GT(c.x(), 0.1f);
+}
+
+std::string TetraPlyHeader(const std::string& vertex_extra, const std::string& face_extra) {
+    return "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n" + vertex_extra +
+           "element face 4\nproperty list uchar int vertex_indices\n" + face_extra + "end_header\n";
+}
+
+TEST(MeshLoaderTest, PlyVertexColoursAreSrgbDecoded) {
+    const std::string rgb = "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    const MeshFile f = LoadText("tetra.ply", TetraPlyHeader(rgb, "") + "0 0 0 255 0 0\n2 0 0 0 255 0\n0 3 0 0 0 255\n0 0 4 128 128 128\n" +
+                                                 "3 " + kTetraFaces[0] + "\n3 " + kTetraFaces[1] + "\n3 " + kTetraFaces[2] + "\n3 " + kTetraFaces[3] + "\n");
+    EXPECT_EQ(f.mesh.triangles.size(), 4u);
+    ExpectBounds(f.mesh, {0, 0, 0}, kTetraMax);
+    for (size_t i = 0; i < f.mesh.positions.size(); ++i) {
+        const Eigen::Vector3f& p = f.mesh.positions[i];
+        const Eigen::Vector3f expected = p.x() > 1 ? Eigen::Vector3f(0, 1, 0) : p.y() > 1 ? Eigen::Vector3f(0, 0, 1)
+                                       : p.z() > 1 ? Eigen::Vector3f::Constant(SrgbToLinear(128 / 255.0f)) : Eigen::Vector3f(1, 0, 0);
+        ExpectNear(f.mesh.colors[i], expected, 1e-3f);
+    }
+}
+
+// assimp 5.2 drops colours per face (the mesh would render white): refused with the MeshLab fix.
+TEST(MeshLoaderTest, PlyFaceColoursAreAnErrorSayingHowToMoveThemToVertices) {
+    const fs::path path = testing::ScratchDir() / "faces.ply";
+    const std::string rgb = "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    testing::Spit(path, TetraPlyHeader("", rgb) + "0 0 0\n2 0 0\n0 3 0\n0 0 4\n3 0 2 1 255 0 0\n3 0 1 3 255 0 0\n3 0 3 2 255 0 0\n3 1 2 3 255 0 0\n");
+    EXPECT_NE(LoadError(path).find("has colours per face, which berrysynth cannot read; move them to the vertices"), std::string::npos);
+}
+
+TEST(MeshLoaderTest, StlAsciiAndBinaryGiveTheSameTetrahedron) {
+    const Eigen::Vector3f v[4] = {{0, 0, 0}, {2, 0, 0}, {0, 3, 0}, {0, 0, 4}};
+    const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    std::string ascii = "solid tetra\n";
+    std::string binary(80, ' ');
+    const uint32_t count = 4;
+    binary.append(reinterpret_cast<const char*>(&count), 4);  // STL is little-endian, as this host
+    for (const auto& face : faces) {
+        const Eigen::Vector3f n = (v[face[1]] - v[face[0]]).cross(v[face[2]] - v[face[0]]).normalized();
+        ascii += "facet normal " + std::to_string(n.x()) + " " + std::to_string(n.y()) + " " + std::to_string(n.z()) + "\nouter loop\n";
+        binary.append(reinterpret_cast<const char*>(n.data()), 12);
+        for (int k : face) {
+            ascii += "vertex " + std::to_string(v[k].x()) + " " + std::to_string(v[k].y()) + " " + std::to_string(v[k].z()) + "\n";
+            binary.append(reinterpret_cast<const char*>(v[k].data()), 12);
+        }
+        ascii += "endloop\nendfacet\n";
+        binary.append(2, '\0');
+    }
+    ascii += "endsolid tetra\n";
+    for (const auto& [name, text] : {std::pair{"ascii.stl", ascii}, std::pair{"binary.stl", binary}}) {
+        SCOPED_TRACE(name);
+        const Mesh mesh = LoadText(name, text).mesh;
+        EXPECT_EQ(mesh.triangles.size(), 4u);
+        EXPECT_EQ(mesh.positions.size(), 12u);  // STL has no shared vertices: one normal per face
+        ExpectBounds(mesh, {0, 0, 0}, kTetraMax);
+    }
+}
+
+// A Gazebo-style COLLADA file: centimetres, a node hierarchy with a translation and a scale, and
+// empty stem and tip nodes. berrysynth applies the unit and keeps Z_UP as written; Y_UP turns
+// +Y into +Z.
+std::string Dae(const std::string& up_axis) {
+    return R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="centimeter" meter="0.01"/><up_axis>)" + up_axis + R"(</up_axis></asset>
+  <library_geometries><geometry id="tet"><mesh>
+    <source id="pos"><float_array id="pos-array" count="12">0 0 0 2 0 0 0 3 0 0 0 4</float_array>
+      <technique_common><accessor source="#pos-array" count="4" stride="3">
+        <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
+    <vertices id="vtx"><input semantic="POSITION" source="#pos"/></vertices>
+    <triangles count="4"><input semantic="VERTEX" source="#vtx" offset="0"/><p>0 2 1 0 1 3 0 3 2 1 2 3</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="scene">
+    <node id="berry" name="berry"><translate>10 0 0</translate>
+      <node id="body" name="body"><scale>1 1 2</scale><instance_geometry url="#tet"/></node>
+      <node id="stem" name="stem"><translate>0 0 8</translate></node>
+      <node id="tip" name="tip"><translate>1 0 0</translate></node>
+    </node>
+  </visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#scene"/></scene>
+</COLLADA>
+)";
+}
+
+TEST(MeshLoaderTest, DaeZUpKeepsItsAxesAndAppliesItsUnitAndNodeTransforms) {
+    const MeshFile f = LoadText("z_up.dae", Dae("Z_UP"));
+    EXPECT_EQ(f.mesh.triangles.size(), 4u);
+    ExpectBounds(f.mesh, {0.10f, 0, 0}, {0.12f, 0.03f, 0.08f});
+    ASSERT_TRUE(f.stem && f.tip);
+    ExpectNear(*f.stem, {0.10f, 0, 0.08f});
+    ExpectNear(*f.tip, {0.11f, 0, 0});
+}
+
+TEST(MeshLoaderTest, DaeYUpTurnsPlusYIntoPlusZ) {
+    const MeshFile f = LoadText("y_up.dae", Dae("Y_UP"));
+    EXPECT_EQ(f.mesh.triangles.size(), 4u);
+    // File (x, y, z) -> (x, -z, y).
+    ExpectBounds(f.mesh, {0.10f, -0.08f, 0}, {0.12f, 0, 0.03f});
+    ASSERT_TRUE(f.stem && f.tip);
+    ExpectNear(*f.stem, {0.10f, -0.08f, 0});
+}
+
+// Little-endian bytes of a float / uint32 / uint16 array, appended to a glTF buffer.
+template <typename T>
+void Put(std::string& buffer, std::initializer_list<T> values) {
+    for (T v : values) buffer.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+// A GLB with a textured quad (the 2 x 2 PNG in its binary chunk) under a translated node, and
+// empty stem and tip nodes below it.
+std::string Glb() {
+    std::string bin;
+    Put<float>(bin, {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0});                  // 48 bytes of positions
+    Put<float>(bin, {0.25f, 0.25f, 0.75f, 0.25f, 0.75f, 0.75f, 0.25f, 0.75f});  // 32 of UVs (v down)
+    Put<uint16_t>(bin, {0, 1, 2, 0, 2, 3});                                // 12 of indices
+    const std::string png = testing::Slurp(Fixture("texture_2x2.png"));
+    const size_t png_offset = bin.size();
+    bin += png;
+    while (bin.size() % 4 != 0) bin += '\0';
+    std::string json = R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],
+"nodes":[{"name":"berry","translation":[0,0,1],"children":[1,2,3]},{"name":"body","mesh":0},
+         {"name":"stem","translation":[0.5,1,0]},{"name":"tip","translation":[0.5,0,0]}],
+"meshes":[{"primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":1},"indices":2,"material":0}]}],
+"materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}],
+"textures":[{"source":0}],"images":[{"bufferView":3,"mimeType":"image/png"}],
+"accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},
+             {"bufferView":1,"componentType":5126,"count":4,"type":"VEC2"},
+             {"bufferView":2,"componentType":5123,"count":6,"type":"SCALAR"}],
+"bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48},{"buffer":0,"byteOffset":48,"byteLength":32},
+               {"buffer":0,"byteOffset":80,"byteLength":12},{"buffer":0,"byteOffset":)" +
+                       std::to_string(png_offset) + R"(,"byteLength":)" + std::to_string(png.size()) + R"(}],
+"buffers":[{"byteLength":)" + std::to_string(bin.size()) + "}]}";
+    while (json.size() % 4 != 0) json += ' ';
+    std::string glb = "glTF";
+    Put<uint32_t>(glb, {2, static_cast<uint32_t>(12 + 8 + json.size() + 8 + bin.size())});
+    Put<uint32_t>(glb, {static_cast<uint32_t>(json.size()), 0x4E4F534A});  // "JSON"
+    glb += json;
+    Put<uint32_t>(glb, {static_cast<uint32_t>(bin.size()), 0x004E4942});  // "BIN\0"
+    return glb + bin;
+}
+
+TEST(MeshLoaderTest, GlbWithAnEmbeddedTextureAndStemTipNodes) {
+    const MeshFile f = LoadText("quad.glb", Glb());
+    ASSERT_EQ(f.mesh.triangles.size(), 2u);
+    ExpectBounds(f.mesh, {0, 0, 1}, {1, 1, 1});
+    for (size_t i = 0; i < f.mesh.positions.size(); ++i) {
+        const Eigen::Vector3f& p = f.mesh.positions[i];
+        // glTF's v runs downward: v = 0.25 is the top row (red, green).
+        const Eigen::Vector3f texel = p.y() < 0.5f ? (p.x() < 0.5f ? Eigen::Vector3f(1, 0, 0) : Eigen::Vector3f(0, 1, 0))
+                                                   : (p.x() < 0.5f ? Eigen::Vector3f(0, 0, 1) : Eigen::Vector3f(1, 1, 1));
+        ExpectNear(f.mesh.colors[i], texel);
+    }
+    ASSERT_TRUE(f.stem && f.tip);
+    ExpectNear(*f.stem, {0.5f, 1, 1});
+    ExpectNear(*f.tip, {0.5f, 0, 1});
+}
+
+// Hand-written ASCII FBX 7.4 (assimp reads it): a translated, scaled model with empty (Null)
+// stem and tip children. FBX coordinates stay as written (no unit applied).
+TEST(MeshLoaderTest, AsciiFbxFlattensItsModelTransformsAndFindsStemTip) {
+    const std::string null_model = R"(	Model: %ID%, "Model::%NAME%", "Null" {
+		Version: 232
+		Properties70:  {
+			P: "Lcl Translation", "Lcl Translation", "", "A",%T%
+		}
+	}
+)";
+    const auto model = [&](const std::string& id, const std::string& name, const std::string& t) {
+        std::string m = null_model;
+        for (const auto& [key, value] : {std::pair{"%ID%", id}, std::pair{"%NAME%", name}, std::pair{"%T%", t}}) m.replace(m.find(key), std::strlen(key), value);
+        return m;
+    };
+    const MeshFile f = LoadText("tetra.fbx", R"(; FBX 7.4.0 project file
+FBXHeaderExtension:  {
+	FBXHeaderVersion: 1003
+	FBXVersion: 7400
+}
+Objects:  {
+	Geometry: 1000, "Geometry::tetra", "Mesh" {
+		Vertices: *12 {
+			a: 0,0,0,2,0,0,0,3,0,0,0,4
+		}
+		PolygonVertexIndex: *12 {
+			a: 0,2,-2,0,1,-4,0,3,-3,1,2,-4
+		}
+		GeometryVersion: 124
+	}
+	Model: 2000, "Model::berry", "Mesh" {
+		Version: 232
+		Properties70:  {
+			P: "Lcl Translation", "Lcl Translation", "", "A",10,0,0
+			P: "Lcl Scaling", "Lcl Scaling", "", "A",1,1,2
+		}
+	}
+)" + model("3000", "stem", "0,0,4") + model("4000", "tip", "0,1,0") +
+                                                    R"(}
+Connections:  {
+	C: "OO",1000,2000
+	C: "OO",2000,0
+	C: "OO",3000,2000
+	C: "OO",4000,2000
+}
+)");
+    EXPECT_EQ(f.mesh.triangles.size(), 4u);
+    ExpectBounds(f.mesh, {10, 0, 0}, {12, 3, 8});
+    ASSERT_TRUE(f.stem && f.tip);
+    ExpectNear(*f.stem, {10, 0, 8});  // the parent's scale applies to the child's translation
+    ExpectNear(*f.tip, {10, 1, 0});
+}
+
+TEST(MeshLoaderTest, AStemNodeWithoutATipNodeIsAnError) {
+    std::string dae = Dae("Z_UP");
+    dae.replace(dae.find("name=\"tip\""), 10, "name=\"top\"");
+    const fs::path path = testing::ScratchDir() / "no_tip.dae";
+    testing::Spit(path, dae);
+    EXPECT_NE(LoadError(path).find("has an empty node named 'stem' but none named 'tip'"), std::string::npos);
+}
+
+TEST(MeshLoaderTest, UnsupportedExtensionAndEmptyFileAreErrorsNamingTheFile) {
+    const fs::path dir = testing::ScratchDir();
+    testing::Spit(dir / "berry.xyz1", "0 0 0\n");
+    EXPECT_NE(LoadError(dir / "berry.xyz1").find("cannot be read"), std::string::npos);
+    testing::Spit(dir / "empty.obj", "");
+    EXPECT_NE(LoadError(dir / "empty.obj"), "");
 }
 
 // Found by tools/fuzz (mesh target): a binary PLY with a mistyped property type ("fgoat") makes
 // assimp 5.2's TriangulateProcess fail an internal check, whose default handler calls abort().
 TEST(MeshLoaderTest, AssimpInternalCheckIsBadInputNotAbort) {
-    const std::filesystem::path path = Fixture("mistyped_property.ply");
+    const fs::path path = Fixture("mistyped_property.ply");
+    EXPECT_NE(LoadError(path).find("assimp could not read this mesh (internal check '"), std::string::npos);
+}
+
+// The axis comes from the file's nodes when the spec gives none; the spec's overrides them.
+TEST(MeshLoaderTest, SpecAxisOverridesTheFileNodesAndTheNodesServeWithout) {
+    const fs::path dir = testing::ScratchDir();
+    testing::Spit(dir / "berry.dae", Dae("Z_UP"));
+    const std::string head = "frames: 1\ncamera: {intrinsics: {width: 64, height: 48, fx: 60, fy: 60, cx: 32, cy: 24}, "
+                             "look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}}\nfruit:\n  - {mesh: berry.dae, position: [0, 0, 0.1]";
+    const auto length_of = [&](const std::string& extra) {
+        const AssetLibrary library(ParseSceneSpec(head + extra + "}\n", dir / "spec.yaml"));
+        return library.MeshFruit(0)->fruit.length_m;
+    };
+    EXPECT_NEAR(length_of(""), std::hypot(0.01, 0.08), 1e-6);  // nodes: stem (0.10, 0, 0.08), tip (0.11, 0, 0)
+    EXPECT_NEAR(length_of(", stem: [0.1, 0, 0], tip: [0.1, 0, 0.05]"), 0.05, 1e-6);
+    // Neither in the spec nor in the file: an error at the spec's mesh key.
+    fs::copy_file(Fixture("tetra.obj"), dir / "tetra.obj");
+    std::string yaml = head + "}\n";
+    yaml.replace(yaml.find("berry.dae"), 9, "tetra.obj");
     try {
-        LoadMesh(path, {"spec.yaml", 3, 7});
-        ADD_FAILURE() << "no error for " << path;
+        const AssetLibrary library(ParseSceneSpec(yaml, dir / "spec.yaml"));
+        ADD_FAILURE() << "no error for a mesh without an axis";
     } catch (const Error& e) {
-        EXPECT_EQ(e.kind(), Error::Kind::kBadInput);
-        const std::string expected = "spec.yaml:3:7: mesh '" + path.string() + "': assimp could not read this mesh (internal check '";
-        EXPECT_EQ(std::string(e.what()).rfind(expected, 0), 0u) << e.what();
+        EXPECT_NE(std::string(e.what()).find(":4:12: mesh '" + (dir / "tetra.obj").string() + "' has no empty nodes named 'stem' and 'tip'; give the fruit axis as fruit[].stem and fruit[].tip"), std::string::npos) << e.what();
     }
 }
 

@@ -24,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
     }
     try {
-        const berrysynth::scene::Mesh mesh = berrysynth::scene::LoadMesh(path, {"fuzz.yaml", 1, 1});
+        const berrysynth::scene::Mesh mesh = berrysynth::scene::LoadMesh(path, {"fuzz.yaml", 1, 1}).mesh;
         for (const Eigen::Vector3f& p : mesh.positions) {
             if (!p.allFinite()) std::abort();  // LoadMesh promises finite vertices
         }

@@ -1,0 +1,8 @@
+# Half a fruit axis: stem without tip.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - mesh: ../../assets/strawberry/conical_01.ply
+    stem: [0, 0, 0]
+    position: [0, 0, 0.1]

@@ -1,0 +1,149 @@
+// make-berry, make-plant and inspect through the real CLI.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "scene/mesh_loader.h"
+#include "scene/procedural/strawberry.h"
+#include "tests/test_paths.h"
+#include "tests/tools/cli.h"
+
+namespace berrysynth::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::json RunJson(const std::string& args) {
+    const CommandResult r = RunBerrysynth(args);
+    EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.output;
+    try {
+        return nlohmann::json::parse(r.output);
+    } catch (const nlohmann::json::exception&) {
+        ADD_FAILURE() << args << " printed no JSON:\n" << r.output;
+        return nlohmann::json::object();
+    }
+}
+
+Eigen::Vector3d Vec(const nlohmann::json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+
+double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180 / M_PI;
+}
+
+// The suggestion must find the generator's own axis, whose stem and tip make-berry prints, on
+// every shape class (bent, elliptic and lobed ones included), with the ends the right way round.
+TEST(MeshCliTest, InspectSuggestsTheAxisOfEveryProceduralBerryWithinTwoDegrees) {
+    const fs::path dir = ScratchDir();
+    double worst_deg = 0;
+    for (const char* shape : {"conical", "long_conical", "globose", "cordate", "biconical", "wedged", "ovoid", "oblate"}) {
+        for (int seed : {1, 2}) {
+            SCOPED_TRACE(std::string(shape) + " seed " + std::to_string(seed));
+            const fs::path mesh = dir / (std::string(shape) + std::to_string(seed) + ".ply");
+            const nlohmann::json made = RunJson("make-berry --shape " + std::string(shape) + " --seed " + std::to_string(seed) + " --lod 0 -o '" + mesh.string() + "'");
+            const nlohmann::json seen = RunJson("inspect --json '" + mesh.string() + "'");
+            const Eigen::Vector3d stem = Vec(made["stem"]), tip = Vec(made["tip"]);
+            const Eigen::Vector3d s = Vec(seen["suggested"]["stem"]), t = Vec(seen["suggested"]["tip"]);
+            const double length = (tip - stem).norm();
+            const double deg = AngleDeg(t - s, tip - stem);
+            worst_deg = std::max(worst_deg, deg);
+            EXPECT_LT(deg, 2.0);
+            EXPECT_LT((s - stem).norm(), 0.1 * length) << s.transpose();
+            EXPECT_LT((t - tip).norm(), 0.05 * length) << t.transpose();
+            EXPECT_EQ(seen["units_guess"], "metres");
+            EXPECT_EQ(seen["triangles"], made["triangles"]);
+        }
+    }
+    RecordProperty("worst_axis_error_deg", std::to_string(worst_deg));
+}
+
+// The paper meshes: the specs' stem and tip (scenes/paper/train.yaml: stem at the origin, tip on
+// -Z) are what inspect suggests.
+TEST(MeshCliTest, InspectSuggestsThePaperMeshesAxes) {
+    for (const auto& entry : fs::directory_iterator(SourceDir() / "scenes" / "paper" / "meshes")) {
+        SCOPED_TRACE(entry.path().filename().string());
+        const nlohmann::json seen = RunJson("inspect --json '" + entry.path().string() + "'");
+        const Eigen::Vector3d s = Vec(seen["suggested"]["stem"]), t = Vec(seen["suggested"]["tip"]);
+        EXPECT_LT(AngleDeg(t - s, {0, 0, -1}), 2.0) << (t - s).transpose();
+        EXPECT_LT(s.norm(), 0.003) << s.transpose();
+        EXPECT_EQ(seen["file_nodes"], nullptr);
+    }
+}
+
+TEST(MeshCliTest, InspectGuessesMillimetresAndHonoursScale) {
+    const fs::path dir = ScratchDir();
+    Spit(dir / "mm.obj", "v 0 0 0\nv 30 0 0\nv 0 30 0\nv 0 0 35\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+    const nlohmann::json mm = RunJson("inspect --json '" + (dir / "mm.obj").string() + "'");
+    EXPECT_EQ(mm["units_guess"], "millimetres");
+    EXPECT_DOUBLE_EQ(mm["suggested_scale"].get<double>(), 0.001);
+    EXPECT_EQ(mm["triangles"], 4);
+    EXPECT_EQ(Vec(mm["bbox"]["max"]), Eigen::Vector3d(30, 30, 35));
+    const nlohmann::json scaled = RunJson("inspect --json --scale 0.001 '" + (dir / "mm.obj").string() + "'");
+    EXPECT_EQ(scaled["units_guess"], "metres");
+    EXPECT_NEAR(scaled["size_m"][2].get<double>(), 0.035, 1e-9);
+    const CommandResult text = RunBerrysynth("inspect '" + (dir / "mm.obj").string() + "'");
+    EXPECT_EQ(text.exit_code, 0);
+    EXPECT_NE(text.output.find("triangles: 4, vertices: 4"), std::string::npos) << text.output;
+    EXPECT_NE(text.output.find("units guess: millimetres (spec scale 0.001)"), std::string::npos) << text.output;
+}
+
+TEST(MeshCliTest, InspectOfABadMeshExitsTwoNamingIt) {
+    const fs::path dir = ScratchDir();
+    Spit(dir / "flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
+    for (const fs::path& bad : {dir / "flat.obj", dir / "missing.ply", SourceDir() / "scenes" / "invalid" / "meshes" / "nan_vertex.obj"}) {
+        const CommandResult r = RunBerrysynth("inspect '" + bad.string() + "'");
+        EXPECT_EQ(r.exit_code, 2) << r.output;
+        EXPECT_NE(r.output.find("berrysynth inspect: mesh '" + bad.string() + "'"), std::string::npos) << r.output;
+    }
+}
+
+// A GLB from make-berry carries its axis as stem and tip nodes and its colours unquantised
+// (glTF vertex colours are linear): what LoadMesh reads back is the generator's berry.
+TEST(MeshCliTest, MakeBerryGlbCarriesStemTipNodesAndLinearColours) {
+    const fs::path glb = ScratchDir() / "berry.glb";
+    const nlohmann::json made = RunJson("make-berry --shape cordate --seed 5 --ripeness 0.6 --lod 0 -o '" + glb.string() + "'");
+    scene::StrawberryParams p = scene::DefaultStrawberry(scene::StrawberryShape::kCordate);
+    p.seed = 5;
+    p.ripeness = 0.6;
+    p.lod = 0;
+    const scene::Strawberry berry = scene::GenerateStrawberry(p);
+    const scene::MeshFile file = scene::LoadMesh(glb, {"test"});
+    EXPECT_EQ(file.mesh.TriangleCount(), berry.fruit.TriangleCount());
+    EXPECT_EQ(made["triangles"], berry.fruit.TriangleCount());
+    ASSERT_TRUE(file.stem && file.tip);
+    EXPECT_LT((*file.stem - berry.stem).norm(), 1e-7f);
+    EXPECT_LT((*file.tip - berry.tip).norm(), 1e-7f);
+    Eigen::Vector3d mean_file = Eigen::Vector3d::Zero(), mean_berry = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3i& t : file.mesh.triangles) mean_file += file.mesh.colors[t[0]].cast<double>();
+    for (const Eigen::Vector3i& t : berry.fruit.triangles) mean_berry += berry.fruit.colors[t[0]].cast<double>();
+    EXPECT_LT((mean_file - mean_berry).norm() / berry.fruit.TriangleCount(), 1e-6);
+    const nlohmann::json seen = RunJson("inspect --json '" + glb.string() + "'");
+    EXPECT_LT((Vec(seen["file_nodes"]["tip"]) - berry.tip.cast<double>()).norm(), 1e-7);
+}
+
+TEST(MeshCliTest, MakePlantWritesALoadableDeterministicPlant) {
+    const fs::path dir = ScratchDir();
+    const nlohmann::json a = RunJson("make-plant --seed 3 --leaf-count 6 --lod 0 -o '" + (dir / "a.ply").string() + "'");
+    RunJson("make-plant --seed 3 --leaf-count 6 --lod 0 -o '" + (dir / "b.ply").string() + "'");
+    EXPECT_EQ(Slurp(dir / "a.ply"), Slurp(dir / "b.ply"));
+    const nlohmann::json more = RunJson("make-plant --seed 3 --leaf-count 12 --lod 0 -o '" + (dir / "more.obj").string() + "'");
+    const nlohmann::json glb = RunJson("make-plant --seed 3 --leaf-count 6 --lod 0 -o '" + (dir / "a.glb").string() + "'");
+    EXPECT_EQ(scene::LoadMesh(dir / "a.glb", {"test"}).mesh.TriangleCount(), a["triangles"].get<size_t>());
+    EXPECT_GT(more["triangles"].get<size_t>(), a["triangles"].get<size_t>());
+    EXPECT_EQ(a["truss_points"].size(), 5u);
+    const scene::Mesh ply = scene::LoadMesh(dir / "a.ply", {"test"}).mesh;
+    EXPECT_EQ(ply.TriangleCount(), a["triangles"].get<size_t>());
+    EXPECT_EQ(scene::LoadMesh(dir / "more.obj", {"test"}).mesh.TriangleCount(), more["triangles"].get<size_t>());
+    // A rosette on the ground: leaves rise above z = 0 and spread a petiole length around.
+    EXPECT_GT(a["bbox_max"][2].get<double>(), 0.05);
+    EXPECT_GT(a["bbox_max"][0].get<double>() - a["bbox_min"][0].get<double>(), 0.15);
+    const CommandResult bad = RunBerrysynth("make-plant -o '" + (dir / "p.stl").string() + "'");
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.output.find("unsupported extension '.stl'"), std::string::npos) << bad.output;
+    const CommandResult range = RunBerrysynth("make-plant --leaf-count 0 -o '" + (dir / "p.ply").string() + "'");
+    EXPECT_EQ(range.exit_code, 2) << range.output;
+}
+
+}  // namespace
+}  // namespace berrysynth::testing
