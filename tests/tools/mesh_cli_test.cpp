@@ -145,5 +145,17 @@ TEST(MeshCliTest, MakePlantWritesALoadableDeterministicPlant) {
     EXPECT_EQ(range.exit_code, 2) << range.output;
 }
 
+// The committed contact sheet's script still renders with this build's spec language, and its
+// picture stays small enough to commit.
+TEST(MeshCliTest, ContactSheetScriptRendersASmallPng) {
+    const fs::path png = ScratchDir() / "sheet.png";
+    const CommandResult r = RunShell("'" + (SourceDir() / "tools" / "make-contact-sheet").string() + "' '" + BerrysynthBinary().string() + "' '" + png.string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const std::string bytes = Slurp(png);
+    EXPECT_EQ(bytes.substr(1, 3), "PNG");
+    EXPECT_LT(bytes.size(), 300u * 1024);
+    EXPECT_GT(bytes.size(), 50u * 1024);  // not a blank frame
+}
+
 }  // namespace
 }  // namespace berrysynth::testing
