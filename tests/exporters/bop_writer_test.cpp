@@ -152,7 +152,7 @@ TEST(BopWriterTest, ExportAgreesWithTheCocoFiles) {
     ASSERT_EQ(models_info.size(), 2u * coco.frames.size() + 1);
     for (const auto& [obj, info] : models_info.items()) {
         const fs::path ply = bop / "models" / ("obj_" + FrameStem(std::stoi(obj)) + ".ply");
-        const scene::Mesh mesh = scene::LoadMesh(ply, FileLoc{ply.string()});
+        const scene::Mesh mesh = scene::LoadMesh(ply, FileLoc{ply.string()}).mesh;
         const scene::Bounds b = scene::ComputeBounds(mesh);
         const Eigen::Vector3d size = b.Size().cast<double>();
         EXPECT_NEAR(b.min.x(), info["min_x"].get<double>(), 1e-3) << obj;
