@@ -71,6 +71,54 @@ double FirstCrossing(const Mesh& mesh, const Eigen::Vector3d& centre, const Eige
     return nearest;
 }
 
+// The suggested stem and tip (see MeshInspection) from the axis the samples (relative to
+// `centroid`) give and the mesh's extent along it.
+void SuggestAxis(const Mesh& mesh, const Eigen::Vector3d& centroid, const std::vector<Sample>& samples, Eigen::Vector3d& stem,
+                 Eigen::Vector3d& tip) {
+    Eigen::Vector3d a, foot;
+    FitRevolutionAxis(samples, a, foot);
+    // Along the axis t, off it rho (relative to the centroid, as the samples).
+    const auto along = [&](const Eigen::Vector3d& x) { return a.dot(x - foot); };
+    const auto off = [&](const Eigen::Vector3d& x) { return (x - foot - along(x) * a).norm(); };
+    double t_min = INFINITY, t_max = -INFINITY;
+    for (const Eigen::Vector3f& p : mesh.positions) {
+        t_min = std::min(t_min, along(p.cast<double>() - centroid));
+        t_max = std::max(t_max, along(p.cast<double>() - centroid));
+    }
+    // Which end is the tip. A calyx sits in a cavity: from inside the fruit along the axis the
+    // surface is crossed at the calyx centre, well short of the end of the mesh (the shoulders,
+    // sepals or a stalk reach further), while toward the tip the crossing is the apex, the end.
+    // Where that does not tell (no cavity), the narrower end is the tip: the smaller mean distance
+    // from the axis of the surface within a fifth of the length of each end.
+    const double hit_max = FirstCrossing(mesh, centroid, foot, a), hit_min = FirstCrossing(mesh, centroid, foot, -a);
+    const double gap_max = t_max - std::min(hit_max, t_max), gap_min = -t_min - std::min(hit_min, -t_min);
+    bool tip_at_max;
+    if (std::abs(gap_max - gap_min) > 0.05 * (t_max - t_min)) {
+        tip_at_max = gap_max < gap_min;
+    } else {
+        const double band = 0.2 * (t_max - t_min);
+        double rho_low = 0, area_low = 0, rho_high = 0, area_high = 0;
+        for (const Sample& s : samples) {
+            const double t = along(s.x), rho = off(s.x);
+            if (t < t_min + band) rho_low += s.area * rho, area_low += s.area;
+            if (t > t_max - band) rho_high += s.area * rho, area_high += s.area;
+        }
+        tip_at_max = rho_high * area_low < rho_low * area_high;
+    }
+    // The tip: the extreme vertex of its end. The stem: the crossing at the other end (the calyx
+    // centre), or that end of the mesh if the ray leaves it without one (an open top).
+    const double stem_distance = std::min(tip_at_max ? hit_min : hit_max, tip_at_max ? -t_min : t_max);
+    if (!tip_at_max) a = -a;  // a now points from stem to tip
+    stem = centroid + foot - stem_distance * a;
+    double t_tip = -INFINITY;
+    for (const Eigen::Vector3f& p : mesh.positions) {
+        if (along(p.cast<double>() - centroid) > t_tip) {
+            t_tip = along(p.cast<double>() - centroid);
+            tip = p.cast<double>();
+        }
+    }
+}
+
 }  // namespace
 
 MeshInspection InspectMesh(const Mesh& mesh, double scale) {
@@ -112,48 +160,17 @@ MeshInspection InspectMesh(const Mesh& mesh, double scale) {
         r.principal_sd[k] = std::sqrt(std::max(0.0, pca.eigenvalues()[2 - k]));
     }
 
-    Eigen::Vector3d a, foot;
-    FitRevolutionAxis(samples, a, foot);
-    // Along the axis t, off it rho (relative to the centroid, as the samples).
-    const auto along = [&](const Eigen::Vector3d& x) { return a.dot(x - foot); };
-    const auto off = [&](const Eigen::Vector3d& x) { return (x - foot - along(x) * a).norm(); };
-    double t_min = INFINITY, t_max = -INFINITY;
-    for (const Eigen::Vector3f& p : mesh.positions) {
-        t_min = std::min(t_min, along(p.cast<double>() - r.centroid));
-        t_max = std::max(t_max, along(p.cast<double>() - r.centroid));
+    SuggestAxis(mesh, r.centroid, samples, r.stem, r.tip);
+    // A stalk on the mesh is a surface of revolution of its own and tilts the fit (by up to 20
+    // degrees on round berries): fit again without the surface more than 0.3 fruit lengths beyond
+    // the stem (measured: 1.6 degrees at worst then; a tighter cut let a tilted first fit cut
+    // into the shoulders of oblate berries).
+    const Eigen::Vector3d axis = (r.tip - r.stem).normalized();
+    std::vector<Sample> fruit;
+    for (const Sample& s : samples) {
+        if (axis.dot(s.x + r.centroid - r.stem) > -0.3 * (r.tip - r.stem).norm()) fruit.push_back(s);
     }
-    // Which end is the tip. A calyx sits in a cavity: from inside the fruit along the axis the
-    // surface is crossed at the calyx centre, well short of the end of the mesh (the shoulders,
-    // sepals or a stalk reach further), while toward the tip the crossing is the apex, the end.
-    // Where that does not tell (no cavity), the narrower end is the tip: the smaller mean distance
-    // from the axis of the surface within a fifth of the length of each end.
-    const double hit_max = FirstCrossing(mesh, r.centroid, foot, a), hit_min = FirstCrossing(mesh, r.centroid, foot, -a);
-    const double gap_max = t_max - std::min(hit_max, t_max), gap_min = -t_min - std::min(hit_min, -t_min);
-    bool tip_at_max;
-    if (std::abs(gap_max - gap_min) > 0.05 * (t_max - t_min)) {
-        tip_at_max = gap_max < gap_min;
-    } else {
-        const double band = 0.2 * (t_max - t_min);
-        double rho_low = 0, area_low = 0, rho_high = 0, area_high = 0;
-        for (const Sample& s : samples) {
-            const double t = along(s.x), rho = off(s.x);
-            if (t < t_min + band) rho_low += s.area * rho, area_low += s.area;
-            if (t > t_max - band) rho_high += s.area * rho, area_high += s.area;
-        }
-        tip_at_max = rho_high * area_low < rho_low * area_high;
-    }
-    // The tip: the extreme vertex of its end. The stem: the crossing at the other end (the calyx
-    // centre), or that end of the mesh if the ray leaves it without one (an open top).
-    const double stem_distance = std::min(tip_at_max ? hit_min : hit_max, tip_at_max ? -t_min : t_max);
-    if (!tip_at_max) a = -a;  // a now points from stem to tip
-    r.stem = r.centroid + foot - stem_distance * a;
-    double t_tip = -INFINITY;
-    for (const Eigen::Vector3f& p : mesh.positions) {
-        if (along(p.cast<double>() - r.centroid) > t_tip) {
-            t_tip = along(p.cast<double>() - r.centroid);
-            r.tip = p.cast<double>();
-        }
-    }
+    if (fruit.size() < samples.size()) SuggestAxis(mesh, r.centroid, fruit, r.stem, r.tip);
     return r;
 }
 

@@ -33,27 +33,33 @@ double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }
 
 // The suggestion must find the generator's own axis, whose stem and tip make-berry prints, on
-// every shape class (bent, elliptic and lobed ones included), with the ends the right way round.
+// every shape class (elliptic and lobed as its defaults make it; three with their stalk), with
+// the ends the right way round.
 TEST(MeshCliTest, InspectSuggestsTheAxisOfEveryProceduralBerryWithinTwoDegrees) {
     const fs::path dir = ScratchDir();
     double worst_deg = 0;
+    std::vector<std::pair<std::string, std::string>> cases;  // shape, extra make-berry options
     for (const char* shape : {"conical", "long_conical", "globose", "cordate", "biconical", "wedged", "ovoid", "oblate"}) {
-        for (int seed : {1, 2}) {
-            SCOPED_TRACE(std::string(shape) + " seed " + std::to_string(seed));
-            const fs::path mesh = dir / (std::string(shape) + std::to_string(seed) + ".ply");
-            const nlohmann::json made = RunJson("make-berry --shape " + std::string(shape) + " --seed " + std::to_string(seed) + " --lod 0 -o '" + mesh.string() + "'");
-            const nlohmann::json seen = RunJson("inspect --json '" + mesh.string() + "'");
-            const Eigen::Vector3d stem = Vec(made["stem"]), tip = Vec(made["tip"]);
-            const Eigen::Vector3d s = Vec(seen["suggested"]["stem"]), t = Vec(seen["suggested"]["tip"]);
-            const double length = (tip - stem).norm();
-            const double deg = AngleDeg(t - s, tip - stem);
-            worst_deg = std::max(worst_deg, deg);
-            EXPECT_LT(deg, 2.0);
-            EXPECT_LT((s - stem).norm(), 0.1 * length) << s.transpose();
-            EXPECT_LT((t - tip).norm(), 0.05 * length) << t.transpose();
-            EXPECT_EQ(seen["units_guess"], "metres");
-            EXPECT_EQ(seen["triangles"], made["triangles"]);
-        }
+        cases.emplace_back(shape, "--seed 1");
+        cases.emplace_back(shape, "--seed 2");
+    }
+    for (const char* shape : {"conical", "globose", "oblate"}) cases.emplace_back(shape, "--seed 3 --peduncle");  // with its stalk
+    for (size_t i = 0; i < cases.size(); ++i) {
+        const auto& [shape, extra] = cases[i];
+        SCOPED_TRACE(shape + " " + extra);
+        const fs::path mesh = dir / (std::to_string(i) + ".ply");
+        const nlohmann::json made = RunJson("make-berry --shape " + shape + " " + extra + " --lod 0 -o '" + mesh.string() + "'");
+        const nlohmann::json seen = RunJson("inspect --json '" + mesh.string() + "'");
+        const Eigen::Vector3d stem = Vec(made["stem"]), tip = Vec(made["tip"]);
+        const Eigen::Vector3d s = Vec(seen["suggested"]["stem"]), t = Vec(seen["suggested"]["tip"]);
+        const double length = (tip - stem).norm();
+        const double deg = AngleDeg(t - s, tip - stem);
+        worst_deg = std::max(worst_deg, deg);
+        EXPECT_LT(deg, 2.0);
+        EXPECT_LT((s - stem).norm(), 0.1 * length) << s.transpose();
+        EXPECT_LT((t - tip).norm(), 0.05 * length) << t.transpose();
+        EXPECT_EQ(seen["units_guess"], "metres");
+        EXPECT_EQ(seen["triangles"], made["triangles"]);
     }
     RecordProperty("worst_axis_error_deg", std::to_string(worst_deg));
 }
@@ -120,6 +126,22 @@ TEST(MeshCliTest, MakeBerryGlbCarriesStemTipNodesAndLinearColours) {
     EXPECT_LT((mean_file - mean_berry).norm() / berry.fruit.TriangleCount(), 1e-6);
     const nlohmann::json seen = RunJson("inspect --json '" + glb.string() + "'");
     EXPECT_LT((Vec(seen["file_nodes"]["tip"]) - berry.tip.cast<double>()).norm(), 1e-7);
+}
+
+// The GLB's nodes stand in for the spec's stem and tip through a real render and validate.
+TEST(MeshCliTest, AGlbWithStemTipNodesRendersWithoutStemTipInTheSpec) {
+    const fs::path dir = ScratchDir();
+    const nlohmann::json made = RunJson("make-berry --shape wedged --seed 4 --lod 0 -o '" + (dir / "berry.glb").string() + "'");
+    Spit(dir / "spec.yaml", "frames: 1\ncamera:\n  intrinsics: {width: 96, height: 72, fx: 120, fy: 120}\n"
+                            "  look_at: {eye: [0, -0.25, 0.1], target: [0, 0, 0.1]}\n"
+                            "fruit:\n  - {mesh: berry.glb, position: [0, 0, 0.1], orientation: uniform}\n");
+    const CommandResult render = RunBerrysynth("render '" + (dir / "spec.yaml").string() + "' -o '" + (dir / "out").string() + "' -q");
+    ASSERT_EQ(render.exit_code, 0) << render.output;
+    const CommandResult validate = RunBerrysynth("validate '" + (dir / "out").string() + "'");
+    EXPECT_EQ(validate.exit_code, 0) << validate.output;
+    const nlohmann::json annotations = nlohmann::json::parse(Slurp(dir / "out" / "annotations.json"));
+    ASSERT_EQ(annotations["annotations"].size(), 1u);
+    EXPECT_NEAR(annotations["annotations"][0]["fruit"]["length_m"].get<double>(), made["length_m"].get<double>(), 1e-6);
 }
 
 TEST(MeshCliTest, MakePlantWritesALoadableDeterministicPlant) {

@@ -16,9 +16,9 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (size == 0) return 0;
     // The formats docs/scene-spec.md promises; assimp reads the file by its extension.
-    static const char* const kExtensions[] = {".obj", ".ply", ".stl", ".off"};
+    static const char* const kExtensions[] = {".obj", ".ply", ".stl", ".off", ".dae", ".gltf", ".glb", ".fbx"};
     const std::filesystem::path path = std::filesystem::temp_directory_path() /
-        ("berrysynth_mesh_fuzz_" + std::to_string(getpid()) + kExtensions[data[0] % 4]);
+        ("berrysynth_mesh_fuzz_" + std::to_string(getpid()) + kExtensions[data[0] % std::size(kExtensions)]);
     {
         std::ofstream out(path, std::ios::binary | std::ios::trunc);
         out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
