@@ -3,10 +3,14 @@
 #include <GL/glcorearb.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "renderer/asset_cache.h"
+#include "renderer/backdrop.h"
 #include "renderer/gl_context.h"
 #include "scene/color.h"
 #include "scene/error.h"
@@ -66,7 +70,18 @@ namespace {
     X(PFNGLNAMEDFRAMEBUFFERDRAWBUFFERSPROC, NamedFramebufferDrawBuffers)                        \
     X(PFNGLNAMEDFRAMEBUFFERREADBUFFERPROC, NamedFramebufferReadBuffer)                          \
     X(PFNGLCHECKNAMEDFRAMEBUFFERSTATUSPROC, CheckNamedFramebufferStatus)                        \
-    X(PFNGLCLEARNAMEDFRAMEBUFFERFVPROC, ClearNamedFramebufferfv)
+    X(PFNGLCLEARNAMEDFRAMEBUFFERFVPROC, ClearNamedFramebufferfv)                                \
+    X(PFNGLNAMEDFRAMEBUFFERDRAWBUFFERPROC, NamedFramebufferDrawBuffer)                          \
+    X(PFNGLNAMEDFRAMEBUFFERTEXTURELAYERPROC, NamedFramebufferTextureLayer)                      \
+    X(PFNGLCREATETEXTURESPROC, CreateTextures)                                                  \
+    X(PFNGLDELETETEXTURESPROC, DeleteTextures)                                                  \
+    X(PFNGLTEXTURESTORAGE3DPROC, TextureStorage3D)                                              \
+    X(PFNGLTEXTUREPARAMETERIPROC, TextureParameteri)                                            \
+    X(PFNGLTEXTUREPARAMETERFVPROC, TextureParameterfv)                                          \
+    X(PFNGLBINDTEXTUREUNITPROC, BindTextureUnit)                                                \
+    X(PFNGLPOLYGONOFFSETPROC, PolygonOffset)                                                    \
+    X(PFNGLUNIFORM1IVPROC, Uniform1iv)                                                          \
+    X(PFNGLUNIFORM1FVPROC, Uniform1fv)
 
 struct Gl {
 #define BERRYSYNTH_GL_MEMBER(type, name) type name = nullptr;
@@ -100,8 +115,10 @@ void main() {
 }
 )";
 
-// Blinn-Phong with a roughness-derived exponent and Schlick Fresnel, a hemisphere ambient term;
-// lighting in linear RGB, output encoded to sRGB.
+// GGX microfacet specular (Smith-Schlick visibility, Schlick Fresnel) over a Lambert base, so
+// that the material's roughness sets how tight and bright a berry's highlight is; a hemisphere
+// ambient term; shadow-mapped lights. Lighting in linear RGB times the sensor's gain, output
+// encoded to sRGB.
 const char* kFragmentShader = R"(#version 450 core
 in vec3 p_cam;
 in vec3 n_cam;
@@ -109,17 +126,31 @@ in vec3 albedo;
 layout(location = 0) out vec4 out_color;
 layout(location = 1) out float out_depth;
 const int kMaxLights = 8;
+const float kPi = 3.14159265;
 uniform int light_count;
 uniform vec4 light_vector[kMaxLights];  // xyz: direction the light travels (w = 0) or position (w = 1)
 uniform vec3 light_radiance[kMaxLights];
+uniform int shadow_layer[kMaxLights];          // -1: the light casts no shadow
+uniform mat4 shadow_from_camera[kMaxLights];   // into the light's shadow map, [0, 1]^3 after /w
+uniform float shadow_offset_m[kMaxLights];     // normal offset against self-shadowing
+uniform sampler2DArrayShadow shadow_maps;
 uniform vec3 ambient_sky;
 uniform vec3 ambient_ground;
 uniform vec3 up_cam;
+uniform vec3 gain_rgb;
 uniform float roughness;
 uniform float specular;
 vec3 ToSrgb(vec3 c) {
     c = clamp(c, 0.0, 1.0);
     return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
+}
+// 1 where light i reaches p, 0 in its shadow (2x2 PCF where the map's texels straddle an edge).
+float Lit(int i, vec3 p, vec3 n) {
+    if (shadow_layer[i] < 0) return 1.0;
+    vec4 s = shadow_from_camera[i] * vec4(p + n * shadow_offset_m[i], 1.0);
+    if (s.w <= 0.0) return 1.0;  // behind a point light
+    s.xyz /= s.w;
+    return texture(shadow_maps, vec4(s.xy, float(shadow_layer[i]), s.z));
 }
 void main() {
     vec3 v = normalize(-p_cam);
@@ -127,7 +158,10 @@ void main() {
     if (dot(n, v) < 0.0) n = -n;  // thin surfaces (sepals, leaves) are lit from either side
     float hemi = 0.5 + 0.5 * dot(n, up_cam);
     vec3 c = albedo * mix(ambient_ground, ambient_sky, hemi);
-    float shininess = 2.0 / max(roughness * roughness, 1e-3) - 2.0;
+    float a = max(roughness * roughness, 1e-3);
+    float a2 = a * a;
+    float k = (roughness + 1.0) * (roughness + 1.0) / 8.0;  // Karis' k for analytic lights
+    float ndv = max(dot(n, v), 1e-4);
     for (int i = 0; i < light_count; ++i) {
         vec3 l;
         vec3 e = light_radiance[i];
@@ -141,22 +175,112 @@ void main() {
         }
         float ndl = max(dot(n, l), 0.0);
         if (ndl <= 0.0) continue;
+        float lit = Lit(i, p_cam, n);
+        if (lit <= 0.0) continue;
         vec3 h = normalize(l + v);
+        float ndh = max(dot(n, h), 0.0);
+        float dd = ndh * ndh * (a2 - 1.0) + 1.0;
+        float ggx = a2 / (kPi * dd * dd);
+        float vis = 1.0 / ((ndl * (1.0 - k) + k) * (ndv * (1.0 - k) + k) * 4.0);
         float fresnel = specular + (1.0 - specular) * pow(1.0 - max(dot(h, v), 0.0), 5.0);
-        float spec = fresnel * (shininess + 8.0) / 8.0 * pow(max(dot(n, h), 0.0), shininess);
-        c += e * ndl * (albedo * (1.0 - specular) + vec3(spec));
+        // Times pi: radiance is scaled so that a white Lambert surface facing the light shows e.
+        float spec = kPi * ggx * vis * fresnel;
+        c += lit * e * ndl * (albedo * (1.0 - specular) + vec3(spec));
     }
-    out_color = vec4(ToSrgb(c), 1.0);
+    out_color = vec4(ToSrgb(c * gain_rgb), 1.0);
     out_depth = p_cam.z;
 }
 )";
+
+// The shadow pass writes depth only.
+const char* kShadowVertexShader = R"(#version 450 core
+layout(location = 0) in vec3 position;
+uniform mat4 clip_from_object;
+void main() { gl_Position = clip_from_object * vec4(position, 1.0); }
+)";
+const char* kShadowFragmentShader = R"(#version 450 core
+void main() {}
+)";
+
+// Side of a light's square shadow map. The maps cover the casters' bounds only (fruit, stalks,
+// leaves; not the ground), so at the usual scene sizes (< 1 m) a texel is under 0.5 mm. At 1024
+// the shadows of stalks broke into dots on a close-up (scenes/pictures/berry_closeup.yaml);
+// 2048 cost ~5 ms more CPU per foliage frame than 1024, the pass itself ~15-30 ms (its
+// triangles, not its pixels, dominate).
+constexpr int kShadowMapPx = 2048;
 
 struct GpuMesh {
     GLuint vao = 0;
     GLuint buffers[4] = {};
     GLsizei index_count = 0;
     scene::Material material;
+    scene::Bounds bounds;  // model coordinates: fits the shadow maps to the casters
 };
+
+// A light's view of the casters: world points to [0, 1]^3 after the divide by w (x, y on the
+// shadow map, z its depth), and the size of a map texel at the casters.
+struct ShadowView {
+    Eigen::Matrix4d map_from_world;
+    double texel_m;
+};
+
+// Directional lights look along their direction with an orthographic box around the casters;
+// point lights with a perspective cone around the casters' bounding sphere, and cast nothing
+// when they stand inside it (a cube map would be needed). The depth range spans every instance
+// so that all receivers fall inside it.
+std::optional<ShadowView> FitShadowView(const scene::Light& light, const Eigen::AlignedBox3d& casters,
+                                        const Eigen::AlignedBox3d& everything) {
+    using Eigen::Vector3d;
+    const auto corners = [](const Eigen::AlignedBox3d& b) {
+        std::array<Vector3d, 8> c;
+        for (int i = 0; i < 8; ++i) c[i] = b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i));
+        return c;
+    };
+    Eigen::Matrix4d map_from_light = Eigen::Matrix4d::Zero();
+    Eigen::Isometry3d light_from_world = Eigen::Isometry3d::Identity();
+    double texel_m = 0;
+    const auto frame_along = [&](const Vector3d& z, const Vector3d& origin) {
+        const Vector3d x = z.unitOrthogonal(), y = z.cross(x);
+        light_from_world.linear().row(0) = x;
+        light_from_world.linear().row(1) = y;
+        light_from_world.linear().row(2) = z;
+        light_from_world.translation() = -(light_from_world.linear() * origin);
+    };
+    if (light.directional) {
+        frame_along(light.direction_world.normalized(), Vector3d::Zero());
+        Eigen::AlignedBox3d box;
+        for (const Vector3d& c : corners(casters)) box.extend(light_from_world * c);
+        const double pad = 0.01 * box.sizes().head<2>().maxCoeff() + 1e-3;
+        box.min().head<2>().array() -= pad;
+        box.max().head<2>().array() += pad;
+        for (const Vector3d& c : corners(everything)) box.extend(light_from_world * c);
+        const Vector3d size = box.sizes().cwiseMax(1e-6);
+        for (int a = 0; a < 3; ++a) {
+            map_from_light(a, a) = 1 / size[a];
+            map_from_light(a, 3) = -box.min()[a] / size[a];
+        }
+        map_from_light(3, 3) = 1;
+        texel_m = size.head<2>().maxCoeff() / kShadowMapPx;
+    } else {
+        const Vector3d centre = casters.center();
+        const double radius = 0.5 * casters.diagonal().norm();
+        const double distance = (centre - light.position_world).norm();
+        if (distance < 1.05 * radius) return std::nullopt;
+        frame_along((centre - light.position_world) / distance, light.position_world);
+        const double tan_half = radius / std::sqrt(distance * distance - radius * radius);
+        const double near_m = distance - radius;
+        double far_m = distance + radius;
+        for (const Vector3d& c : corners(everything)) far_m = std::max(far_m, (light_from_world * c).z());
+        // u = (x / (z tan) + 1) / 2 and the usual perspective depth, mapped to [0, 1].
+        map_from_light(0, 0) = map_from_light(1, 1) = 0.5 / tan_half;
+        map_from_light(0, 2) = map_from_light(1, 2) = 0.5;
+        map_from_light(2, 2) = far_m / (far_m - near_m);
+        map_from_light(2, 3) = -far_m * near_m / (far_m - near_m);
+        map_from_light(3, 2) = 1;
+        texel_m = 2 * distance * tan_half / kShadowMapPx;
+    }
+    return ShadowView{map_from_light * light_from_world.matrix(), texel_m};
+}
 
 constexpr float kNearM = 0.005f;
 constexpr float kFarM = 200.0f;
@@ -167,10 +291,15 @@ struct Rasterizer::Impl {
     GlContext& context;
     Gl gl;
     GLuint program = 0;
+    GLuint shadow_program = 0;
     GLuint fbo = 0;
+    GLuint shadow_fbo = 0;
+    GLuint shadow_maps = 0;  // GL_TEXTURE_2D_ARRAY of depth, one layer per shadowed light
+    int shadow_layers = 0;
     GLuint renderbuffers[3] = {};  // colour, z, depth-stencil
     int width = 0, height = 0;
     AssetCache<GpuMesh> meshes;  // by asset id
+    Backdrop backdrop;
     cv::Mat rgba;
 
     explicit Impl(GlContext& c)
@@ -198,22 +327,47 @@ struct Rasterizer::Impl {
         return s;
     }
 
-    void BuildProgram() {
-        const GLuint vs = Compile(GL_VERTEX_SHADER, kVertexShader);
-        const GLuint fs = Compile(GL_FRAGMENT_SHADER, kFragmentShader);
-        program = gl.CreateProgram();
-        gl.AttachShader(program, vs);
-        gl.AttachShader(program, fs);
-        gl.LinkProgram(program);
+    GLuint Link(const char* vertex_source, const char* fragment_source) {
+        const GLuint vs = Compile(GL_VERTEX_SHADER, vertex_source);
+        const GLuint fs = Compile(GL_FRAGMENT_SHADER, fragment_source);
+        const GLuint p = gl.CreateProgram();
+        gl.AttachShader(p, vs);
+        gl.AttachShader(p, fs);
+        gl.LinkProgram(p);
         gl.DeleteShader(vs);
         gl.DeleteShader(fs);
         GLint ok = 0;
-        gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
+        gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
         if (!ok) {
             char log[4096];
-            gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
+            gl.GetProgramInfoLog(p, sizeof log, nullptr, log);
             ThrowIo(std::string("shader link failed: ") + log);
         }
+        return p;
+    }
+
+    // Room for `layers` shadow maps; depth compared in the sampler (2x2 PCF with GL_LINEAR),
+    // and outside the map everything is lit (border depth 1).
+    void ReserveShadowMaps(int layers) {
+        if (layers <= shadow_layers) return;
+        if (shadow_maps) gl.DeleteTextures(1, &shadow_maps);
+        gl.CreateTextures(GL_TEXTURE_2D_ARRAY, 1, &shadow_maps);
+        gl.TextureStorage3D(shadow_maps, 1, GL_DEPTH_COMPONENT32F, kShadowMapPx, kShadowMapPx, layers);
+        gl.TextureParameteri(shadow_maps, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        gl.TextureParameteri(shadow_maps, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        gl.TextureParameteri(shadow_maps, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_BORDER);
+        gl.TextureParameteri(shadow_maps, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_BORDER);
+        const float border[4] = {1, 1, 1, 1};
+        gl.TextureParameterfv(shadow_maps, GL_TEXTURE_BORDER_COLOR, border);
+        gl.TextureParameteri(shadow_maps, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+        gl.TextureParameteri(shadow_maps, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+        if (!shadow_fbo) {
+            gl.CreateFramebuffers(1, &shadow_fbo);
+            gl.NamedFramebufferDrawBuffer(shadow_fbo, GL_NONE);
+            gl.NamedFramebufferReadBuffer(shadow_fbo, GL_NONE);
+        }
+        shadow_layers = layers;
+        CheckGl("shadow map setup");
     }
 
     void Resize(int w, int h) {
@@ -245,6 +399,7 @@ struct Rasterizer::Impl {
     GpuMesh MakeGpuMesh(const scene::Mesh& m) {
         GpuMesh g;
         g.material = m.material;
+        g.bounds = scene::ComputeBounds(m);
         g.index_count = static_cast<GLsizei>(3 * m.triangles.size());
         gl.CreateVertexArrays(1, &g.vao);
         gl.CreateBuffers(4, g.buffers);
@@ -265,7 +420,8 @@ struct Rasterizer::Impl {
 };
 
 Rasterizer::Rasterizer(GlContext& context) : impl_(std::make_unique<Impl>(context)) {
-    impl_->BuildProgram();
+    impl_->program = impl_->Link(kVertexShader, kFragmentShader);
+    impl_->shadow_program = impl_->Link(kShadowVertexShader, kShadowFragmentShader);
 }
 
 Rasterizer::~Rasterizer() {
@@ -274,7 +430,10 @@ Rasterizer::~Rasterizer() {
         gl.DeleteFramebuffers(1, &impl_->fbo);
         gl.DeleteRenderbuffers(3, impl_->renderbuffers);
     }
+    if (impl_->shadow_fbo) gl.DeleteFramebuffers(1, &impl_->shadow_fbo);
+    if (impl_->shadow_maps) gl.DeleteTextures(1, &impl_->shadow_maps);
     gl.DeleteProgram(impl_->program);
+    gl.DeleteProgram(impl_->shadow_program);
 }
 
 void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, cv::Mat& depth_m) {
@@ -283,12 +442,65 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
     const scene::CameraIntrinsics& k = frame.camera;
     r.context.MakeCurrent();
     r.Resize(k.width, k.height);
-    gl.BindFramebuffer(GL_FRAMEBUFFER, r.fbo);
-    gl.Viewport(0, 0, k.width, k.height);
     gl.Enable(GL_DEPTH_TEST);
     gl.DepthFunc(GL_LESS);
     gl.Disable(GL_CULL_FACE);
 
+    // Shadow maps first: one depth-only pass per shadowed light over the casters (not the
+    // ground, which has nothing beneath it to shadow).
+    Eigen::AlignedBox3d casters, everything;
+    for (const scene::Instance& inst : frame.instances) {
+        const scene::Bounds& b = r.Upload(*inst.asset).bounds;
+        for (int i = 0; i < 8; ++i) {
+            const Eigen::Vector3d c(i & 1 ? b.max.x() : b.min.x(), i & 2 ? b.max.y() : b.min.y(), i & 4 ? b.max.z() : b.min.z());
+            const Eigen::Vector3d w = inst.world_from_object * c;
+            everything.extend(w);
+            if (inst.category != scene::Category::kGround) casters.extend(w);
+        }
+    }
+    const int light_count = std::min<int>(kMaxLights, static_cast<int>(frame.lights.size()));
+    std::vector<std::optional<ShadowView>> views(light_count);
+    int layers = 0;
+    GLint shadow_layer[kMaxLights];
+    std::fill(std::begin(shadow_layer), std::end(shadow_layer), -1);
+    for (int i = 0; i < light_count && !casters.isEmpty(); ++i) {
+        if (frame.lights[i].shadows) views[i] = FitShadowView(frame.lights[i], casters, everything);
+        if (views[i]) shadow_layer[i] = layers++;
+    }
+    r.ReserveShadowMaps(std::max(layers, 1));
+    if (layers > 0) {
+        gl.BindFramebuffer(GL_FRAMEBUFFER, r.shadow_fbo);
+        gl.Viewport(0, 0, kShadowMapPx, kShadowMapPx);
+        gl.UseProgram(r.shadow_program);
+        // Slope-scaled offset against acne on the casters' own lit faces.
+        gl.Enable(GL_POLYGON_OFFSET_FILL);
+        gl.PolygonOffset(2.0f, 4.0f);
+        const GLint clip_loc = gl.GetUniformLocation(r.shadow_program, "clip_from_object");
+        // The map's [0, 1]^3 back to clip space.
+        Eigen::Matrix4d clip_from_map = 2 * Eigen::Matrix4d::Identity();
+        clip_from_map(3, 3) = 1;
+        clip_from_map.topRightCorner<3, 1>().setConstant(-1);
+        const float far_depth = 1.0f;
+        for (int i = 0; i < light_count; ++i) {
+            if (!views[i]) continue;
+            gl.NamedFramebufferTextureLayer(r.shadow_fbo, GL_DEPTH_ATTACHMENT, r.shadow_maps, 0, shadow_layer[i]);
+            gl.ClearNamedFramebufferfv(r.shadow_fbo, GL_DEPTH, 0, &far_depth);
+            const Eigen::Matrix4d clip_from_world = clip_from_map * views[i]->map_from_world;
+            for (const scene::Instance& inst : frame.instances) {
+                if (inst.category == scene::Category::kGround) continue;
+                const GpuMesh& m = r.Upload(*inst.asset);
+                const Eigen::Matrix4f clip_from_object = (clip_from_world * inst.world_from_object.matrix()).cast<float>();
+                gl.UniformMatrix4fv(clip_loc, 1, GL_FALSE, clip_from_object.data());
+                gl.BindVertexArray(m.vao);
+                gl.DrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
+            }
+        }
+        gl.Disable(GL_POLYGON_OFFSET_FILL);
+        r.CheckGl("shadow pass");
+    }
+
+    gl.BindFramebuffer(GL_FRAMEBUFFER, r.fbo);
+    gl.Viewport(0, 0, k.width, k.height);
     // Pinhole projection of the OpenCV camera with the pixel centre (u, v) at window
     // coordinates (u + 0.5, v + 0.5): rows come back top row first, so no flip is needed.
     const float w = static_cast<float>(k.width), h = static_cast<float>(k.height);
@@ -315,8 +527,12 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
     gl.Uniform3fv(loc("up_cam"), 1, up_cam.data());
     gl.Uniform3fv(loc("ambient_sky"), 1, frame.ambient_sky.data());
     gl.Uniform3fv(loc("ambient_ground"), 1, frame.ambient_ground.data());
-    const int light_count = std::min<int>(kMaxLights, static_cast<int>(frame.lights.size()));
+    const Eigen::Vector3f gain = frame.color_sensor ? frame.color_sensor->gain_rgb : Eigen::Vector3f::Ones();
+    gl.Uniform3fv(loc("gain_rgb"), 1, gain.data());
     gl.Uniform1i(loc("light_count"), light_count);
+    gl.Uniform1iv(loc("shadow_layer"), kMaxLights, shadow_layer);
+    gl.BindTextureUnit(0, r.shadow_maps);
+    gl.Uniform1i(loc("shadow_maps"), 0);
     for (int i = 0; i < light_count; ++i) {
         const scene::Light& l = frame.lights[i];
         Eigen::Vector4f v;
@@ -328,6 +544,12 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
         const std::string index = "[" + std::to_string(i) + "]";
         gl.Uniform4fv(loc(("light_vector" + index).c_str()), 1, v.data());
         gl.Uniform3fv(loc(("light_radiance" + index).c_str()), 1, l.radiance.data());
+        if (views[i]) {
+            const Eigen::Matrix4f m = (views[i]->map_from_world * frame.world_from_camera.matrix()).cast<float>();
+            gl.UniformMatrix4fv(loc(("shadow_from_camera" + index).c_str()), 1, GL_FALSE, m.data());
+            // Two texels along the normal: enough to clear the map's steps on curved skin.
+            gl.Uniform1f(loc(("shadow_offset_m" + index).c_str()), static_cast<float>(2 * views[i]->texel_m));
+        }
     }
     const GLint camera_from_object_loc = loc("camera_from_object");
     const GLint normal_loc = loc("normal_camera_from_object");
@@ -363,16 +585,29 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
     gl.ReadPixels(0, 0, k.width, k.height, GL_RED, GL_FLOAT, depth_m.data);
     r.CheckGl("read back");
     color_bgr.create(k.height, k.width, CV_8UC3);
-    // Background pixels (depth 0) get the sky colour; the rest swap RGBA to BGR.
+    // Background pixels (depth 0) get the sky colour or the backdrop picture, through the
+    // sensor's gain like the shaded pixels; the rest swap RGBA to BGR.
     const auto to_srgb8 = [](float c) { return static_cast<uint8_t>(std::lround(scene::LinearToSrgb(c) * 255)); };
-    const Eigen::Vector3f& bg = frame.background;
+    const Eigen::Vector3f bg = frame.background.cwiseProduct(gain);
     const cv::Vec3b sky(to_srgb8(bg.z()), to_srgb8(bg.y()), to_srgb8(bg.x()));
+    const cv::Mat* picture = frame.background_image ? &r.backdrop.Covering(*frame.background_image, k.width, k.height) : nullptr;
+    std::array<std::array<uint8_t, 256>, 3> picture_gain;  // per BGR channel
+    for (int c = 0; c < 3; ++c) {
+        for (int v = 0; v < 256; ++v) picture_gain[c][v] = gain[2 - c] == 1 ? v : to_srgb8(scene::SrgbToLinear(v / 255.0f) * gain[2 - c]);
+    }
     for (int y = 0; y < k.height; ++y) {
         const cv::Vec4b* in = r.rgba.ptr<cv::Vec4b>(y);
         const float* d = depth_m.ptr<float>(y);
+        const cv::Vec3b* back = picture ? picture->ptr<cv::Vec3b>(y) : nullptr;
         cv::Vec3b* out = color_bgr.ptr<cv::Vec3b>(y);
         for (int x = 0; x < k.width; ++x) {
-            out[x] = d[x] > 0 ? cv::Vec3b(in[x][2], in[x][1], in[x][0]) : sky;
+            if (d[x] > 0) {
+                out[x] = cv::Vec3b(in[x][2], in[x][1], in[x][0]);
+            } else if (back) {
+                out[x] = cv::Vec3b(picture_gain[0][back[x][0]], picture_gain[1][back[x][1]], picture_gain[2][back[x][2]]);
+            } else {
+                out[x] = sky;
+            }
         }
     }
 }

@@ -24,7 +24,8 @@ struct StageTimes {
     double ray_cast_ms = 0;     // primary rays: instance ids and depth
     double silhouettes_ms = 0;  // per-fruit unoccluded silhouettes
     double sensor_ms = 0;       // lens distortion resampling; the stereo depth model with its
-                                // depth-imager render and the alignment to the colour grid
+                                // depth-imager render and the alignment to the colour grid;
+                                // the colour sensor's vignetting and noise
     double annotate_ms = 0;     // masks, RLE, labels
     double encode_ms = 0;       // PNG / JPEG encoding
     double write_ms = 0;        // files and the frame's journal record

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "renderer/color_sensor.h"
 #include "renderer/depth_align.h"
 #include "renderer/distortion.h"
 #include "renderer/gl_context.h"
@@ -34,6 +35,9 @@ RenderedFrame Renderer::Render(const scene::FrameDescription& frame) {
     BERRYSYNTH_CHECK(frame.camera.width > 0 && frame.camera.height > 0);
     RenderedFrame out = HasDistortion(frame.camera) ? RenderThroughLens(frame) : RenderPinhole(frame);
     if (frame.stereo_depth) Timed(out.times.sensor_ms, [&] { out.depth_m = MeasureStereoDepth(frame); });
+    if (frame.color_sensor) {
+        Timed(out.times.sensor_ms, [&] { ApplyColorSensor(*frame.color_sensor, frame.camera, frame.seed, out.color_bgr); });
+    }
     return out;
 }
 
@@ -81,6 +85,8 @@ cv::Mat Renderer::MeasureStereoDepth(const scene::FrameDescription& frame) {
     depth_frame.camera = s.stream;
     depth_frame.world_from_camera = frame.world_from_camera * color_from_depth;
     depth_frame.stereo_depth.reset();
+    depth_frame.color_sensor.reset();  // the IR imager has its own exposure
+    depth_frame.background_image.reset();  // where nothing is hit there is no depth either
     // The raster image from the left imager stands in for its IR image (dark and specular
     // dropout, renderer/stereo_depth.h).
     cv::Mat left_bgr, left_raster_depth, left_ids, left_depth;

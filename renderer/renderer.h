@@ -3,7 +3,8 @@
 // is rendered through renderer/distortion.h (a covering pinhole, then resampled); a frame with
 // stereo_depth gets its depth measured from the depth imager's pose by renderer/stereo_depth.h
 // and, unless the frame asks for the raw depth stream, aligned to the colour grid
-// (renderer/depth_align.h).
+// (renderer/depth_align.h). A frame with color_sensor gets its vignetting and noise last, on
+// the final colour image (renderer/color_sensor.h).
 #pragma once
 
 #include <memory>

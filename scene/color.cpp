@@ -19,4 +19,24 @@ Eigen::Vector3f SrgbToLinear(const Eigen::Vector3f& c) {
     return {SrgbToLinear(c.x()), SrgbToLinear(c.y()), SrgbToLinear(c.z())};
 }
 
+Eigen::Vector3f BlackBodyRgb(double kelvin) {
+    const double t = kelvin, t2 = t * t, t3 = t2 * t;
+    const double x = t < 4000 ? -0.2661239e9 / t3 - 0.2343589e6 / t2 + 0.8776956e3 / t + 0.179910
+                              : -3.0258469e9 / t3 + 2.1070379e6 / t2 + 0.2226347e3 / t + 0.240390;
+    const double x2 = x * x, x3 = x2 * x;
+    const double y = t < 2222   ? -1.1063814 * x3 - 1.34811020 * x2 + 2.18555832 * x - 0.20219683
+                     : t < 4000 ? -0.9549476 * x3 - 1.37418593 * x2 + 2.09137015 * x - 0.16748867
+                                : 3.0817580 * x3 - 5.87338670 * x2 + 3.75112997 * x - 0.37001483;
+    const double cx = x / y, cz = (1 - x - y) / y;  // XYZ with Y = 1
+    const Eigen::Vector3d rgb(3.2404542 * cx - 1.5371385 - 0.4985314 * cz,
+                              -0.9692660 * cx + 1.8760108 + 0.0415560 * cz,
+                              0.0556434 * cx - 0.2040259 + 1.0572252 * cz);
+    return rgb.cwiseMax(1e-4).cast<float>();
+}
+
+Eigen::Vector3f WhiteBalanceGains(double kelvin) {
+    const Eigen::Vector3f g = BlackBodyRgb(6500).cwiseQuotient(BlackBodyRgb(kelvin));
+    return g / (0.2126f * g.x() + 0.7152f * g.y() + 0.0722f * g.z());
+}
+
 }  // namespace berrysynth::scene

@@ -9,4 +9,14 @@ float SrgbToLinear(float c);  // c in [0, 1], clamped
 float LinearToSrgb(float c);  // c clamped to [0, 1]
 Eigen::Vector3f SrgbToLinear(const Eigen::Vector3f& c);
 
+// The linear-RGB colour of a black body at `kelvin` (2000-15000 K), luminance 1: the Planckian
+// locus fit of Kim et al. (2002, US patent 7,024,034; the "Planckian locus" approximation),
+// xyY -> XYZ -> linear sRGB (IEC 61966-2-1 matrix).
+Eigen::Vector3f BlackBodyRgb(double kelvin);
+
+// The channel gains of a camera whose white balance corrects for a black body at `kelvin`:
+// BlackBodyRgb(6500) / BlackBodyRgb(kelvin), luminance 1 (so 6500 K gives exactly 1, 1, 1; a
+// lower setting turns a daylight scene blue, as on a real camera).
+Eigen::Vector3f WhiteBalanceGains(double kelvin);
+
 }  // namespace berrysynth::scene

@@ -4,7 +4,9 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "scene/asset_library.h"
@@ -27,6 +29,17 @@ struct Light {
     Eigen::Vector3d direction_world{0, 0, -1};  // directional: unit, the way the light travels
     Eigen::Vector3d position_world{0, 0, 1};     // point
     Eigen::Vector3f radiance{1, 1, 1};          // linear RGB times intensity
+    bool shadows = true;  // the raster pass shadow-maps it (renderer/rasterizer.h)
+};
+
+// The colour camera's response, drawn per frame (renderer/color_sensor.h applies it).
+struct ColorSensor {
+    // Exposure times white balance: per-channel linear gains, applied in the raster pass before
+    // the values clip, as a camera's analogue gain is.
+    Eigen::Vector3f gain_rgb{1, 1, 1};
+    float vignetting = 0;         // fraction of the light lost at the image corner (r^2 fall-off)
+    float full_well_e = 0;        // electrons at full scale; 0: no shot or read noise
+    float read_noise_e = 0;       // read noise standard deviation, electrons
 };
 
 struct FrameDescription {
@@ -35,9 +48,17 @@ struct FrameDescription {
     CameraIntrinsics camera;
     Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
     Eigen::Vector3f background{0, 0, 0};  // linear RGB
+    // Shown instead of `background` where nothing is hit, scaled to cover the image
+    // (renderer/backdrop.h); loc: the spec's background.images, for errors in the file.
+    struct BackgroundImage {
+        std::filesystem::path file;
+        FileLoc loc;
+    };
+    std::optional<BackgroundImage> background_image;
     Eigen::Vector3f ambient_sky{0, 0, 0};
     Eigen::Vector3f ambient_ground{0, 0, 0};
     std::vector<Light> lights;
+    std::optional<ColorSensor> color_sensor;  // absent: the shaded colour as it is
     std::vector<Instance> instances;
     // Set when the depth goes through the RealSense stereo model (sensor.depth_noise): the depth
     // is then measured from the depth imager's pose, world_from_camera * ColorFromDepth().

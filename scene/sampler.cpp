@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "scene/color.h"
 #include "scene/procedural/strawberry.h"
 
 namespace berrysynth::scene {
@@ -85,6 +86,16 @@ Eigen::Vector3d SampleAllowedDirection(const OrientationSpec& o, const Eigen::Ma
         if (!excluded) return d;
     }
     ThrowAt(o.loc, "the exclude regions cover every orientation this distribution draws; shrink them");
+}
+
+ColorSensor SampleColorSensor(const ColorSensorSpec& c, Rng& rng) {
+    ColorSensor s;
+    const double exposure = std::exp2(c.exposure_ev.Sample(rng));
+    s.gain_rgb = WhiteBalanceGains(c.white_balance_k.Sample(rng)) * static_cast<float>(exposure);
+    s.vignetting = static_cast<float>(c.vignetting.Sample(rng));
+    s.full_well_e = static_cast<float>(c.full_well_e.Sample(rng));
+    s.read_noise_e = static_cast<float>(c.read_noise_e.Sample(rng));
+    return s;
 }
 
 StrawberryParams SampleBerry(const ProceduralBerrySpec& p, Rng& rng) {
@@ -195,6 +206,8 @@ FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, 
             l.position_world = SampleVec3(ls.position, rng);
         }
         l.radiance = ls.color * static_cast<float>(ls.intensity.Sample(rng));
+        if (ls.temperature_k) l.radiance = l.radiance.cwiseProduct(BlackBodyRgb(ls.temperature_k->Sample(rng)));
+        l.shadows = ls.shadows;
         f.lights.push_back(l);
     }
 
@@ -346,6 +359,11 @@ FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, 
             for (size_t k : outside) place(k);
             assemble();
         }
+    }
+    // Drawn last, so that adding a colour sensor or backdrop images to a spec moves no fruit.
+    if (spec.sensor.color) f.color_sensor = SampleColorSensor(*spec.sensor.color, rng);
+    if (const auto& images = spec.background.images; !images.empty()) {
+        f.background_image = FrameDescription::BackgroundImage{images[static_cast<size_t>(rng.UniformInt(static_cast<int>(images.size())))], spec.background.images_loc};
     }
     return f;
 }

@@ -49,9 +49,16 @@ struct LightSpec {
     Vec3Spec direction;  // directional: the direction the light travels, world frame
     Vec3Spec position;   // point: world position, metres
     Eigen::Vector3f color{1, 1, 1};  // linear RGB
+    std::optional<Scalar> temperature_k;  // tints `color` by a black body's (scene/color.h)
     Scalar intensity;                // directional: irradiance scale; point: at 1 m
+    bool shadows = true;             // shadow-mapped in the raster pass
     FileLoc loc;
 };
+
+// Colour temperatures a spec may name (lights, white balance): where scene/color.h's black-body
+// fit holds and blue stays positive.
+inline constexpr double kMinTemperatureK = 2000;
+inline constexpr double kMaxTemperatureK = 15000;
 
 struct AmbientSpec {
     Eigen::Vector3f sky{0.35f, 0.4f, 0.5f};  // linear RGB from above
@@ -61,6 +68,9 @@ struct AmbientSpec {
 
 struct BackgroundSpec {
     Eigen::Vector3f color{0.45f, 0.55f, 0.7f};  // linear RGB where no object is hit
+    // `images: DIR`: each frame shows one of these (sorted) behind everything instead of `color`.
+    std::vector<std::filesystem::path> images;
+    FileLoc images_loc;
     std::optional<Eigen::Vector3f> ground_color;  // a ground plane at z = ground_height_m
     double ground_height_m = 0;
     double ground_size_m = 4;
@@ -145,6 +155,17 @@ struct FoliageSpec {
     FileLoc loc;
 };
 
+// The colour camera's response (scene::ColorSensor); every value drawn per frame. The defaults
+// change nothing.
+struct ColorSensorSpec {
+    Scalar exposure_ev = Scalar::Constant(0);         // gain 2^ev
+    Scalar white_balance_k = Scalar::Constant(6500);  // the illuminant the camera corrects for
+    Scalar vignetting = Scalar::Constant(0);
+    Scalar full_well_e = Scalar::Constant(0);
+    Scalar read_noise_e = Scalar::Constant(0);
+    FileLoc loc;
+};
+
 struct SensorSpec {
     // `realsense`: the stereo depth model of renderer/stereo_depth.h (needs camera.preset);
     // `none`: ideal depth, as the paper rendered it.
@@ -152,6 +173,7 @@ struct SensorSpec {
     // Where the depth image's pixels lie (only `realsense` has a choice: ideal depth is always
     // rendered on the colour grid).
     DepthAlignment depth_alignment = DepthAlignment::kAlignedToColor;
+    std::optional<ColorSensorSpec> color;  // absent: the shaded colour as it is
     FileLoc loc, alignment_loc;
 };
 

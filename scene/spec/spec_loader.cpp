@@ -141,6 +141,12 @@ public:
         return node.Scalar();
     }
 
+    bool Bool(const YAML::Node& node, const std::string& what) const {
+        const std::string v = String(node, what);
+        if (v != "true" && v != "false") Fail(node, what + " must be true or false");
+        return v == "true";
+    }
+
     Eigen::Vector3d Vector3(const YAML::Node& node, const std::string& what) const {
         if (!node.IsSequence() || node.size() != 3) Fail(node, what + " must be a list of 3 numbers");
         return {Number(node[0], what), Number(node[1], what), Number(node[2], what)};
@@ -341,10 +347,28 @@ CameraSpec ReadCamera(const Reader& r, const YAML::Node& node) {
 }
 
 BackgroundSpec ReadBackground(const Reader& r, const YAML::Node& node) {
-    r.ExpectMap(node, "background", {"color", "ground"});
+    r.ExpectMap(node, "background", {"color", "images", "ground"});
     BackgroundSpec b;
     b.loc = r.Loc(node);
     if (node["color"]) b.color = r.Color(node["color"], "background.color");
+    if (const YAML::Node images = node["images"]) {
+        const std::string as_written = r.String(images, "background.images");
+        const std::filesystem::path dir = r.file().parent_path() / as_written;
+        b.images_loc = r.Loc(images);
+        std::error_code ec;
+        if (!std::filesystem::is_directory(dir, ec)) {
+            r.Fail(images, "background.images: '" + as_written + "' is not a folder (looked for " + dir.string() + "; paths are relative to the spec's folder)");
+        }
+        for (std::filesystem::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+            std::string ext = it->path().extension().string();
+            std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+            if (it->is_regular_file(ec) && (ext == ".png" || ext == ".jpg" || ext == ".jpeg")) b.images.push_back(it->path());
+        }
+        if (ec) r.Fail(images, "background.images: cannot list '" + dir.string() + "': " + ec.message());
+        if (b.images.empty()) r.Fail(images, "background.images: '" + as_written + "' holds no .png, .jpg or .jpeg files; add some or remove the key");
+        // Sorted, so that a frame picks the same file on every file system.
+        std::sort(b.images.begin(), b.images.end());
+    }
     if (const YAML::Node g = node["ground"]) {
         r.ExpectMap(g, "background.ground", {"color", "height_m", "size_m"});
         b.ground_color = g["color"] ? r.Color(g["color"], "background.ground.color")
@@ -365,7 +389,7 @@ AmbientSpec ReadAmbient(const Reader& r, const YAML::Node& node) {
 }
 
 LightSpec ReadLight(const Reader& r, const YAML::Node& node) {
-    r.ExpectMap(node, "lights[]", {"type", "direction", "position", "color", "intensity"});
+    r.ExpectMap(node, "lights[]", {"type", "direction", "position", "color", "temperature_k", "intensity", "shadows"});
     LightSpec l;
     l.loc = r.Loc(node);
     const std::string type = r.String(Required(r, node, "type", "a light"), "lights[].type");
@@ -382,9 +406,26 @@ LightSpec ReadLight(const Reader& r, const YAML::Node& node) {
         r.Fail(node["type"], "unknown light type '" + type + "' (valid: directional, point)");
     }
     if (node["color"]) l.color = r.Color(node["color"], "lights[].color");
+    if (node["temperature_k"]) l.temperature_k = r.Distribution(node["temperature_k"], "lights[].temperature_k", kMinTemperatureK, kMaxTemperatureK);
+    if (node["shadows"]) l.shadows = r.Bool(node["shadows"], "lights[].shadows");
     l.intensity = node["intensity"] ? r.Distribution(node["intensity"], "lights[].intensity", 0, 1e6)
                                     : Scalar::Constant(1.0, l.loc);
     return l;
+}
+
+ColorSensorSpec ReadColorSensor(const Reader& r, const YAML::Node& node) {
+    r.ExpectMap(node, "sensor.color", {"exposure_ev", "white_balance_k", "vignetting", "full_well_e", "read_noise_e"});
+    ColorSensorSpec c;
+    c.loc = r.Loc(node);
+    if (node["exposure_ev"]) c.exposure_ev = r.Distribution(node["exposure_ev"], "sensor.color.exposure_ev", -10, 10);
+    if (node["white_balance_k"]) c.white_balance_k = r.Distribution(node["white_balance_k"], "sensor.color.white_balance_k", kMinTemperatureK, kMaxTemperatureK);
+    if (node["vignetting"]) c.vignetting = r.Distribution(node["vignetting"], "sensor.color.vignetting", 0, 1);
+    if (node["full_well_e"]) c.full_well_e = r.Distribution(node["full_well_e"], "sensor.color.full_well_e", 0, 1e7);
+    if (node["read_noise_e"]) c.read_noise_e = r.Distribution(node["read_noise_e"], "sensor.color.read_noise_e", 0, 1e4);
+    if (c.read_noise_e.Highest() > 0 && c.full_well_e.Lowest() <= 0) {
+        r.Fail(node["read_noise_e"], "sensor.color.read_noise_e needs full_well_e above 0 in every frame (the noise is counted in electrons of a full well); set full_well_e, e.g. 6000");
+    }
+    return c;
 }
 
 const std::vector<std::string> kShapeNames = {"conical", "long_conical", "globose", "cordate",
@@ -427,11 +468,7 @@ ProceduralBerrySpec ReadProcedural(const Reader& r, const YAML::Node& node) {
     if (node["bend"]) p.bend = r.Distribution(node["bend"], "fruit[].procedural.bend", -0.3, 0.3);
     if (node["achene_count"]) p.achene_count = r.Distribution(node["achene_count"], "fruit[].procedural.achene_count", 0, 1000);
     p.lod = node["lod"] ? r.Distribution(node["lod"], "fruit[].procedural.lod", 0, 1) : Scalar::Constant(0.3);
-    if (node["peduncle"]) {
-        const std::string v = r.String(node["peduncle"], "fruit[].procedural.peduncle");
-        if (v != "true" && v != "false") r.Fail(node["peduncle"], "fruit[].procedural.peduncle must be true or false");
-        p.peduncle = v == "true";
-    }
+    if (node["peduncle"]) p.peduncle = r.Bool(node["peduncle"], "fruit[].procedural.peduncle");
     if (node["variants"]) p.variants = static_cast<int>(r.Integer(node["variants"], "fruit[].procedural.variants", 0, kMaxVariants));
     return p;
 }
@@ -706,7 +743,8 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
         }
     }
     if (const YAML::Node sensor = root["sensor"]) {
-        r.ExpectMap(sensor, "sensor", {"depth_noise", "depth_alignment"});
+        r.ExpectMap(sensor, "sensor", {"depth_noise", "depth_alignment", "color"});
+        if (sensor["color"]) spec.sensor.color = ReadColorSensor(r, sensor["color"]);
         spec.sensor.loc = r.Loc(sensor);
         if (const YAML::Node noise = sensor["depth_noise"]) {
             const std::string v = r.String(noise, "sensor.depth_noise");

@@ -97,5 +97,64 @@ TEST(RendererTest, ColourIsLitAndBackgroundIsSky) {
     EXPECT_GT(corner[0], corner[2]);      // blue-ish sky: B above R
 }
 
+// A square facing the camera (normal -Z) at z = 0 in its own frame, as a ground-category
+// instance: it receives shadows and casts none.
+std::shared_ptr<const scene::Asset> Wall(double half_size_m, uint32_t id) {
+    scene::Asset a;
+    a.id = id;
+    a.name = "test:wall";
+    const float h = static_cast<float>(half_size_m);
+    a.mesh.positions = {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}};
+    a.mesh.normals.assign(4, Eigen::Vector3f(0, 0, -1));
+    a.mesh.colors.assign(4, Eigen::Vector3f(0.5f, 0.5f, 0.5f));
+    a.mesh.triangles = {{0, 2, 1}, {0, 3, 2}};
+    return std::make_shared<const scene::Asset>(std::move(a));
+}
+
+// A ball between the light and a wall at z = 0.5 darkens the wall where the ray from the light
+// through the ball's centre meets it (directional: along the light; point: from its position),
+// and nowhere else; `shadows: false` and the ray cast's depth and ids are unaffected.
+TEST(RendererTest, LightsCastShadowsWhereTheGeometrySays) {
+    Renderer renderer(2);
+    const double f = 300, wall_z = 0.5, cx = 160, cy = 120;
+    const Eigen::Vector3d ball(0, 0, 0.35);
+    const auto pixel_x = [&](double x_m) { return static_cast<int>(std::lround(cx + f * x_m / wall_z)); };
+    scene::Light directional;
+    directional.direction_world = Eigen::Vector3d(0.6, 0, 1).normalized();
+    directional.radiance = {2, 2, 2};
+    scene::Light point;
+    point.directional = false;
+    point.position_world = {-0.2, 0, 0.05};
+    point.radiance = {0.6f, 0.6f, 0.6f};
+    // Where the ray through the ball's centre meets the wall.
+    const double directional_x = ball.x() + (wall_z - ball.z()) * 0.6;
+    const double point_x = point.position_world.x() + (ball - point.position_world).x() * (wall_z - point.position_world.z()) / (ball - point.position_world).z();
+    for (const auto& [light, shadow_x] : {std::pair{directional, directional_x}, std::pair{point, point_x}}) {
+        scene::FrameDescription frame = AxisFrame();
+        frame.lights = {light};
+        frame.instances.push_back(At(SphereAsset(0.03, 32, 48, 1), ball, 1));
+        scene::Instance wall = At(Wall(0.5, 2), {0, 0, wall_z}, 2);
+        wall.category = scene::Category::kGround;
+        frame.instances.push_back(wall);
+        const RenderedFrame lit = renderer.Render(frame);
+        frame.lights[0].shadows = false;
+        const RenderedFrame unshadowed = renderer.Render(frame);
+        const int sx = pixel_x(shadow_x), sy = static_cast<int>(cy);
+        ASSERT_GT(sx, 200) << "the shadow must fall clear of the ball's own image";
+        ASSERT_EQ(lit.instance_ids.at<uint16_t>(sy, sx), 2);
+        const auto grey = [](const RenderedFrame& r, int x, int y) { return r.color_bgr.at<cv::Vec3b>(y, x)[1]; };
+        EXPECT_LT(grey(lit, sx, sy), 0.6 * grey(unshadowed, sx, sy)) << "the wall behind the ball is in shadow at x = " << sx;
+        // Beside the shadow (above it, and mirrored about the ball) the wall is lit as without shadows.
+        for (const auto [x, y] : {std::pair{sx, sy - 50}, std::pair{static_cast<int>(2 * cx) - sx, sy}}) {
+            EXPECT_NEAR(grey(lit, x, y), grey(unshadowed, x, y), 1) << "lit wall at " << x << ", " << y;
+        }
+        EXPECT_EQ(cv::norm(lit.depth_m, unshadowed.depth_m, cv::NORM_INF), 0);
+        EXPECT_EQ(cv::norm(lit.raster_depth_m, unshadowed.raster_depth_m, cv::NORM_INF), 0);
+        // The ball's lit side does not shadow itself (no acne): it matches the unshadowed render.
+        const cv::Mat ball_mask = lit.instance_ids == 1;
+        EXPECT_NEAR(cv::mean(lit.color_bgr, ball_mask)[1], cv::mean(unshadowed.color_bgr, ball_mask)[1], 1.0);
+    }
+}
+
 }  // namespace
 }  // namespace berrysynth::renderer

@@ -1,0 +1,79 @@
+#include "renderer/color_sensor.h"
+
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "scene/color.h"
+#include "scene/error.h"
+#include "scene/rng.h"
+
+namespace berrysynth::renderer {
+namespace {
+
+// Salts the frame seed so that the noise never repeats the sampler's or the stereo model's draws.
+constexpr uint64_t kColorNoiseSalt = 0x636f6c6f726e6f69ULL;  // "colornoi"
+
+// Linear light to sRGB 8-bit through a table fine enough that the darkest sRGB step (3e-4 in
+// linear) spans several entries; pow() per value would cost more than the noise itself.
+constexpr int kEncodeSteps = 1 << 14;
+
+}  // namespace
+
+void ApplyColorSensor(const scene::ColorSensor& sensor, const scene::CameraIntrinsics& camera,
+                      uint64_t seed, cv::Mat& color_bgr) {
+    BERRYSYNTH_CHECK(color_bgr.type() == CV_8UC3);
+    BERRYSYNTH_CHECK(sensor.vignetting >= 0 && sensor.vignetting <= 1 && sensor.full_well_e >= 0 && sensor.read_noise_e >= 0);
+    if (sensor.vignetting == 0 && sensor.full_well_e == 0) return;
+    std::array<float, 256> decode;
+    for (int v = 0; v < 256; ++v) decode[v] = scene::SrgbToLinear(v / 255.0f);
+    static const std::vector<uint8_t> encode = [] {
+        std::vector<uint8_t> e(kEncodeSteps + 1);
+        for (int i = 0; i <= kEncodeSteps; ++i) {
+            e[i] = static_cast<uint8_t>(std::lround(255 * scene::LinearToSrgb(static_cast<float>(i) / kEncodeSteps)));
+        }
+        return e;
+    }();
+    double r2_corner = 0;
+    for (const double x : {-0.5, color_bgr.cols - 0.5}) {
+        for (const double y : {-0.5, color_bgr.rows - 0.5}) {
+            r2_corner = std::max(r2_corner, (x - camera.cx) * (x - camera.cx) + (y - camera.cy) * (y - camera.cy));
+        }
+    }
+    const float full_well = sensor.full_well_e;
+    const float read2 = sensor.read_noise_e * sensor.read_noise_e;
+    const uint64_t base = scene::SplitMix64(seed ^ kColorNoiseSalt);
+    for (int y = 0; y < color_bgr.rows; ++y) {
+        scene::Rng rng(scene::SplitMix64(base ^ static_cast<uint64_t>(y)));
+        // Box-Muller, both values of each pair used.
+        double spare = 0;
+        bool has_spare = false;
+        const auto normal = [&] {
+            if (has_spare) {
+                has_spare = false;
+                return spare;
+            }
+            const double u = 1 - rng.Uniform(), t = 2 * std::numbers::pi * rng.Uniform();
+            const double m = std::sqrt(-2 * std::log(u));
+            spare = m * std::sin(t);
+            has_spare = true;
+            return m * std::cos(t);
+        };
+        const double dy2 = (y - camera.cy) * (y - camera.cy);
+        cv::Vec3b* row = color_bgr.ptr<cv::Vec3b>(y);
+        for (int x = 0; x < color_bgr.cols; ++x) {
+            const float vignette = static_cast<float>(1 - sensor.vignetting * ((x - camera.cx) * (x - camera.cx) + dy2) / r2_corner);
+            for (int c = 0; c < 3; ++c) {
+                float value = decode[row[x][c]] * vignette;
+                if (full_well > 0) {
+                    const float electrons = value * full_well;
+                    value = (electrons + static_cast<float>(normal()) * std::sqrt(electrons + read2)) / full_well;
+                }
+                row[x][c] = encode[static_cast<size_t>(std::lround(std::clamp(value, 0.0f, 1.0f) * kEncodeSteps))];
+            }
+        }
+    }
+}
+
+}  // namespace berrysynth::renderer
