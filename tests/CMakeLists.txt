@@ -14,6 +14,7 @@ endfunction()
 berrysynth_layer_tests(scene unit berrysynth_scene)
 berrysynth_layer_tests(renderer render berrysynth_renderer)
 target_sources(renderer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/renderer/test_scenes.cpp)
+target_link_libraries(renderer_tests PRIVATE opencv_imgcodecs opencv_imgproc)  # the backdrop and picture tests write PNGs
 berrysynth_layer_tests(exporters render berrysynth_exporters opencv_imgproc)
 target_sources(exporters_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/renderer/test_scenes.cpp)
 berrysynth_layer_tests(tools integration berrysynth_scene)

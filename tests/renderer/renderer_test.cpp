@@ -2,7 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "scene/error.h"
 #include "scene/rng.h"
+#include "scene/sampler.h"
+#include "tests/test_paths.h"
 #include "tests/renderer/test_scenes.h"
 
 namespace berrysynth::renderer {
@@ -153,6 +162,86 @@ TEST(RendererTest, LightsCastShadowsWhereTheGeometrySays) {
         // The ball's lit side does not shadow itself (no acne): it matches the unshadowed render.
         const cv::Mat ball_mask = lit.instance_ids == 1;
         EXPECT_NEAR(cv::mean(lit.color_bgr, ball_mask)[1], cv::mean(unshadowed.color_bgr, ball_mask)[1], 1.0);
+    }
+}
+
+// A 2:1 picture, red on its left half and blue on its right, behind a 4:3 frame: scaled to
+// cover (by the height), centre-cut, so the colours meet at the middle column; the ball stays
+// in front, instance ids and depth stay 0 behind; an undecodable file is bad input at the spec.
+TEST(RendererTest, BackgroundImageCoversTheFrameBehindTheScene) {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "berrysynth_backdrop_test";
+    std::filesystem::create_directories(dir);
+    cv::Mat picture(100, 200, CV_8UC3, cv::Scalar(0, 0, 200));
+    picture.colRange(100, 200).setTo(cv::Scalar(200, 0, 0));
+    ASSERT_TRUE(cv::imwrite((dir / "halves.png").string(), picture));
+    Renderer renderer(1);
+    scene::FrameDescription frame = AxisFrame();
+    frame.instances.push_back(At(SphereAsset(0.03, 32, 48, 1), {0, 0, 0.4}, 1));
+    frame.background_image = scene::FrameDescription::BackgroundImage{dir / "halves.png", {"spec.yaml", 3, 7}};
+    const RenderedFrame out = renderer.Render(frame);
+    EXPECT_EQ(out.color_bgr.at<cv::Vec3b>(5, 10), cv::Vec3b(0, 0, 200));
+    EXPECT_EQ(out.color_bgr.at<cv::Vec3b>(235, 150), cv::Vec3b(0, 0, 200));
+    EXPECT_EQ(out.color_bgr.at<cv::Vec3b>(5, 310), cv::Vec3b(200, 0, 0));
+    EXPECT_EQ(out.color_bgr.at<cv::Vec3b>(235, 170), cv::Vec3b(200, 0, 0));
+    EXPECT_EQ(out.instance_ids.at<uint16_t>(5, 10), 0);
+    const cv::Scalar berry = cv::mean(out.color_bgr, out.instance_ids == 1);
+    EXPECT_GT(berry[2], 2 * berry[1]);  // the ball is drawn over the picture
+
+    std::ofstream(dir / "broken.png") << "not a png";
+    frame.background_image->file = dir / "broken.png";
+    try {
+        renderer.Render(frame);
+        ADD_FAILURE() << "no error for an undecodable background image";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), Error::Kind::kBadInput);
+        EXPECT_EQ(std::string(e.what()), "spec.yaml:3:7: background.images: '" + (dir / "broken.png").string() +
+                                             "' cannot be decoded; re-save it as PNG or JPEG or remove it from the folder");
+    }
+    std::filesystem::remove_all(dir);
+}
+
+// The berry close-up of scenes/pictures/berry_closeup.yaml under several lighting set-ups, each
+// a set of spec overrides: sun with shadows | without | overcast | warm lamp | sun through a
+// camera (exposure -0.5 EV, white balance 4300 K, vignetting, noise). Two strips when
+// BERRYSYNTH_CAMERA_PICS names a folder (tools/camera-pictures): the frames scaled to
+// 256 x 192, and the berry at full resolution (200 x 160 crops).
+TEST(RendererTest, LightingPictures) {
+    const char* dir = std::getenv("BERRYSYNTH_CAMERA_PICS");
+    if (dir == nullptr) GTEST_SKIP() << "set BERRYSYNTH_CAMERA_PICS to a folder to get pictures";
+    std::filesystem::create_directories(dir);
+    const std::filesystem::path spec_file = testing::SourceDir() / "scenes" / "pictures" / "berry_closeup.yaml";
+    const std::string sun = "{type: directional, direction: [0.5, 0.4, -1], temperature_k: 5500, intensity: 3";
+    const std::vector<std::vector<std::pair<std::string, std::string>>> setups = {
+        {},                                                            // sun with shadows
+        {{"lights", "[" + sun + ", shadows: false}]"}},                 // the same without shadows
+        {{"lights", "[]"}, {"ambient.intensity", "4"}},                 // overcast: sky only
+        {{"lights", "[{type: point, position: [-0.15, -0.12, 0.12], temperature_k: 2700, intensity: 0.12}]"},
+         {"ambient.intensity", "0.15"}},                                // a warm lamp low on the left
+        {{"sensor", "{color: {exposure_ev: -0.5, white_balance_k: 4300, vignetting: 0.45, full_well_e: 800, read_noise_e: 5}}"}},
+    };
+    Renderer renderer(2);
+    std::vector<cv::Mat> frames, closeups;
+    for (const auto& setup : setups) {
+        std::vector<scene::SpecOverride> overrides;
+        for (const auto& [path, value] : setup) overrides.push_back({path, value, {"LightingPictures", 0, 0}});
+        const scene::SceneSpec spec = scene::LoadSceneSpec(spec_file, overrides);
+        const scene::AssetLibrary assets(spec);
+        const RenderedFrame out = renderer.Render(scene::SampleFrame(spec, assets, 0));
+        cv::Mat small;
+        cv::resize(out.color_bgr, small, cv::Size(256, 192), 0, 0, cv::INTER_AREA);
+        frames.push_back(small);
+        // The berry (instance 1) at full resolution, 200 x 160 around its box's centre.
+        const cv::Rect box = cv::boundingRect(out.instance_ids == 1);
+        const cv::Point centre = (box.tl() + box.br()) / 2;
+        const cv::Rect crop = cv::Rect(centre.x - 100, centre.y - 80, 200, 160) & cv::Rect(0, 0, out.color_bgr.cols, out.color_bgr.rows);
+        cv::Mat closeup(160, 200, CV_8UC3, cv::Scalar(0, 0, 0));
+        out.color_bgr(crop).copyTo(closeup(cv::Rect(0, 0, crop.width, crop.height)));
+        closeups.push_back(closeup);
+    }
+    for (const auto& [name, panels] : {std::pair{"berry_lighting.png", frames}, std::pair{"berry_lighting_closeup.png", closeups}}) {
+        cv::Mat strip;
+        cv::hconcat(panels, strip);
+        ASSERT_TRUE(cv::imwrite((std::filesystem::path(dir) / name).string(), strip, {cv::IMWRITE_PNG_COMPRESSION, 9}));
     }
 }
 
