@@ -22,7 +22,7 @@ Mesh GroundQuad(const BackgroundSpec& bg) {
     m.colors.assign(4, *bg.ground_color);
     m.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     m.triangles = {{0, 1, 2}, {0, 2, 3}};
-    m.material.roughness = 0.9f;
+    m.material = bg.ground_material;
     return m;
 }
 

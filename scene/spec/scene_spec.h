@@ -13,6 +13,7 @@
 #include "scene/camera.h"
 #include "scene/camera_presets.h"
 #include "scene/error.h"
+#include "scene/mesh.h"
 #include "scene/spec/scalar.h"
 
 namespace berrysynth::scene {
@@ -72,6 +73,7 @@ struct BackgroundSpec {
     std::vector<std::filesystem::path> images;
     FileLoc images_loc;
     std::optional<Eigen::Vector3f> ground_color;  // a ground plane at z = ground_height_m
+    Material ground_material;
     double ground_height_m = 0;
     double ground_size_m = 4;
     FileLoc loc;

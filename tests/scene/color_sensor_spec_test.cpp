@@ -1,4 +1,5 @@
-// The colour-realism keys: lights[].shadows and temperature_k, sensor.color; their sampling.
+// The colour-realism keys: lights[].shadows and temperature_k, sensor.color, ground materials;
+// their sampling.
 #include <gtest/gtest.h>
 
 #include "scene/color.h"
@@ -81,6 +82,16 @@ TEST(ColorSensorSpecTest, WhiteBalanceAt6500KIsNeutral) {
     // The locus runs from red-orange at 2000 K to blue at 15000 K.
     EXPECT_GT(BlackBodyRgb(2000).x(), 3 * BlackBodyRgb(2000).z());
     EXPECT_GT(BlackBodyRgb(15000).z(), BlackBodyRgb(15000).x());
+}
+
+TEST(ColorSensorSpecTest, GroundMaterialsSetSurfaceAndDefaultColour) {
+    const SceneSpec soil = ParseSceneSpec(Spec("background: {ground: {}}\n"), Name());
+    EXPECT_EQ(*soil.background.ground_color, Eigen::Vector3f(0.12f, 0.08f, 0.05f));  // as before materials
+    EXPECT_FLOAT_EQ(soil.background.ground_material.roughness, 0.9f);
+    const SceneSpec mulch = ParseSceneSpec(Spec("background: {ground: {material: plastic_mulch, color: [0.1, 0.1, 0.1]}}\n"), Name());
+    EXPECT_LT(mulch.background.ground_material.roughness, 0.5f);
+    EXPECT_NEAR(mulch.background.ground_color->x(), SrgbToLinear(0.1f), 1e-6);
+    EXPECT_EQ(ErrorOf(Spec("background: {ground: {material: sand}}\n")), "7:33: unknown background.ground.material 'sand' (valid: soil, plastic_mulch, table)");
 }
 
 TEST(ColorSensorSpecTest, BadValuesAreErrorsAtTheirPlace) {
