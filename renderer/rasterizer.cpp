@@ -80,8 +80,7 @@ namespace {
     X(PFNGLTEXTUREPARAMETERFVPROC, TextureParameterfv)                                          \
     X(PFNGLBINDTEXTUREUNITPROC, BindTextureUnit)                                                \
     X(PFNGLPOLYGONOFFSETPROC, PolygonOffset)                                                    \
-    X(PFNGLUNIFORM1IVPROC, Uniform1iv)                                                          \
-    X(PFNGLUNIFORM1FVPROC, Uniform1fv)
+    X(PFNGLUNIFORM1IVPROC, Uniform1iv)
 
 struct Gl {
 #define BERRYSYNTH_GL_MEMBER(type, name) type name = nullptr;

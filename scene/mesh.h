@@ -10,7 +10,7 @@ namespace berrysynth::scene {
 
 // Surface appearance shared by a whole mesh. Colours are linear RGB in [0, 1].
 struct Material {
-    float roughness = 0.5f;  // Blinn-Phong exponent derives from it: glossy berry skin ~0.3
+    float roughness = 0.5f;  // GGX roughness (alpha = roughness^2): glossy berry skin ~0.3
     float specular = 0.04f;  // reflectance at normal incidence
 };
 

@@ -88,6 +88,9 @@ Eigen::Vector3d SampleAllowedDirection(const OrientationSpec& o, const Eigen::Ma
     ThrowAt(o.loc, "the exclude regions cover every orientation this distribution draws; shrink them");
 }
 
+// Salts the frame seed for the colour sensor's and the backdrop's draws.
+constexpr uint64_t kLookSalt = 0x6c6f6f6b73616c74ULL;  // "looksalt"
+
 ColorSensor SampleColorSensor(const ColorSensorSpec& c, Rng& rng) {
     ColorSensor s;
     const double exposure = std::exp2(c.exposure_ev.Sample(rng));
@@ -209,6 +212,13 @@ FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, 
         if (ls.temperature_k) l.radiance = l.radiance.cwiseProduct(BlackBodyRgb(ls.temperature_k->Sample(rng)));
         l.shadows = ls.shadows;
         f.lights.push_back(l);
+    }
+    // From a stream of their own, so that adding a colour sensor or backdrop images to a spec
+    // moves no fruit; set before any occlusion measurement renders the frame.
+    Rng look_rng(SplitMix64(f.seed ^ kLookSalt));
+    if (spec.sensor.color) f.color_sensor = SampleColorSensor(*spec.sensor.color, look_rng);
+    if (const auto& images = spec.background.images; !images.empty()) {
+        f.background_image = FrameDescription::BackgroundImage{images[static_cast<size_t>(look_rng.UniformInt(static_cast<int>(images.size())))], spec.background.images_loc};
     }
 
     // Plants are drawn first so that fruit can be kept out of their leaves.
@@ -359,11 +369,6 @@ FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, 
             for (size_t k : outside) place(k);
             assemble();
         }
-    }
-    // Drawn last, so that adding a colour sensor or backdrop images to a spec moves no fruit.
-    if (spec.sensor.color) f.color_sensor = SampleColorSensor(*spec.sensor.color, rng);
-    if (const auto& images = spec.background.images; !images.empty()) {
-        f.background_image = FrameDescription::BackgroundImage{images[static_cast<size_t>(rng.UniformInt(static_cast<int>(images.size())))], spec.background.images_loc};
     }
     return f;
 }

@@ -40,7 +40,7 @@ TEST(ColorSensorSpecTest, AbsentSensorAndDefaultLightsChangeNothing) {
     EXPECT_EQ(f.lights[0].radiance, Eigen::Vector3f(1, 1, 1));
 }
 
-TEST(ColorSensorSpecTest, SensorValuesAreDrawnPerFrameAfterTheScene) {
+TEST(ColorSensorSpecTest, SensorValuesAreDrawnPerFrameApartFromTheScene) {
     const std::string lights = "lights:\n  - {type: point, position: [0, 0, 1], temperature_k: 3000, shadows: false}\n";
     const SceneSpec plain = ParseSceneSpec(Spec(lights), Name());
     const SceneSpec with_sensor = ParseSceneSpec(
