@@ -93,6 +93,108 @@ std::optional<Eigen::Vector3f> AxisNode(const aiScene* scene, const char* name, 
     return found[0];
 }
 
+// Sizes in bytes of PLY's scalar types; 0 for a name that is none.
+size_t PlyTypeSize(const std::string& type) {
+    if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
+    if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
+    if (type == "int" || type == "uint" || type == "int32" || type == "uint32" || type == "float" || type == "float32") return 4;
+    if (type == "double" || type == "float64") return 8;
+    return 0;
+}
+
+struct PlyProperty {
+    size_t size = 0;        // of the value, or of each list item
+    size_t count_size = 0;  // of a list's length; 0 for a scalar
+};
+
+struct PlyElement {
+    std::string name;
+    uint64_t count = 0;
+    std::vector<PlyProperty> properties;
+};
+
+// What assimp 5.2's PLY reader cannot survive is refused before it sees the file: a header
+// without end_header (or garbage named .ply) never returns, and binary data shorter than the
+// header's elements is read past its end (a crash; found by tools/fuzz). Colours per face are
+// refused too: assimp drops them and the mesh would render white.
+void CheckPly(const std::filesystem::path& path, const std::string& where) {
+    std::ifstream in(path, std::ios::binary);
+    const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t header_end = file.find("\nend_header");
+    if (file.rfind("ply", 0) != 0 || header_end == std::string::npos) {
+        ThrowBadInput(where + ": is not a PLY file (no 'ply' line first or no 'end_header' line); re-export it");
+    }
+    const auto bad = [&](const std::string& what) { ThrowBadInput(where + ": " + what + "; re-export it"); };
+    std::istringstream header(file.substr(0, header_end));
+    std::string line, format;
+    std::vector<PlyElement> elements;
+    bool walkable = true;
+    while (std::getline(header, line)) {
+        std::istringstream words(line);
+        std::string keyword;
+        words >> keyword;
+        if (keyword == "format") words >> format;
+        if (keyword == "element") {
+            PlyElement e;
+            if (!(words >> e.name >> e.count)) bad("has a malformed element line '" + line + "'");
+            elements.push_back(e);
+        }
+        if (keyword != "property") continue;
+        if (elements.empty()) bad("has a property before any element");
+        std::string type, item, name;
+        words >> type;
+        PlyProperty p;
+        const bool list = type == "list";
+        if (list) {
+            words >> type >> item >> name;
+            p.count_size = PlyTypeSize(type);
+            p.size = PlyTypeSize(item);
+        } else {
+            words >> name;
+            p.size = PlyTypeSize(type);
+        }
+        // A type name assimp does not know either fails one of its checks (aiAssertViolation).
+        walkable = walkable && p.size != 0 && (!list || p.count_size != 0);
+        if (elements.back().name == "face" && (name == "red" || name == "green" || name == "blue" || name == "diffuse_red")) {
+            ThrowBadInput(where + ": has colours per face, which berrysynth cannot read; move them to the vertices (MeshLab: Filters > Color Creation and Processing > Transfer Color: Face to Vertex)");
+        }
+        elements.back().properties.push_back(p);
+    }
+    // ASCII is parsed with checks; assimp takes a mangled format word ("binary_little\x1fendian")
+    // for binary, so anything else is walked, little-endian if it says so.
+    if (!walkable || format.rfind("ascii", 0) == 0) return;
+    const bool little = format.find("little") != std::string::npos;
+    size_t at = header_end + std::string_view("\nend_header").size();
+    if (file.compare(at, 2, "\r\n") == 0) at += 2;
+    else if (file.compare(at, 1, "\n") == 0) at += 1;
+    for (const PlyElement& e : elements) {
+        size_t least = 0;  // bytes of one element with empty lists
+        for (const PlyProperty& p : e.properties) least += p.count_size ? p.count_size : p.size;
+        if (least == 0) continue;
+        if (e.count > (file.size() - at) / least) {
+            bad("is truncated: its binary data ends before the " + std::to_string(e.count) + " '" + e.name + "' elements its header declares");
+        }
+        const auto truncated = [&](uint64_t k) {
+            bad("is truncated: its binary data ends inside '" + e.name + "' element " + std::to_string(k) + " of the " + std::to_string(e.count) + " its header declares");
+        };
+        for (uint64_t k = 0; k < e.count; ++k) {
+            for (const PlyProperty& p : e.properties) {
+                if (p.count_size == 0) {
+                    if (p.size > file.size() - at) truncated(k);
+                    at += p.size;
+                    continue;
+                }
+                if (p.count_size > file.size() - at) truncated(k);
+                uint64_t n = 0;
+                for (size_t b = 0; b < p.count_size; ++b) n = (n << 8) | static_cast<uint8_t>(file[at + (little ? p.count_size - 1 - b : b)]);
+                at += p.count_size;
+                if (n > (file.size() - at) / p.size) truncated(k);
+                at += static_cast<size_t>(n) * p.size;
+            }
+        }
+    }
+}
+
 }  // namespace
 }  // namespace berrysynth::scene
 
@@ -112,31 +214,7 @@ namespace berrysynth::scene {
 
 MeshFile LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
     const std::string where = named_at.ToString() + ": mesh '" + path.string() + "'";
-    // assimp 5.2's PLY reader never returns on a header without end_header (or on any garbage
-    // named .ply), so such a file is refused before assimp sees it.
-    if (path.extension() == ".ply" || path.extension() == ".PLY") {
-        std::ifstream in(path, std::ios::binary);
-        std::string head(64 * 1024, '\0');
-        in.read(head.data(), static_cast<std::streamsize>(head.size()));
-        head.resize(static_cast<size_t>(in.gcount()));
-        if (head.rfind("ply", 0) != 0 || head.find("\nend_header") == std::string::npos) {
-            ThrowBadInput(where + ": is not a PLY file (no 'ply' line first or no 'end_header' line); re-export it");
-        }
-        // assimp 5.2 drops colours given per face and would render the mesh white.
-        std::istringstream header(head.substr(0, head.find("\nend_header")));
-        std::string line, element;
-        while (std::getline(header, line)) {
-            std::istringstream words(line);
-            std::string keyword, type, name;
-            words >> keyword;
-            if (keyword == "element") words >> element;
-            if (keyword != "property" || element != "face") continue;
-            words >> type >> name;
-            if (name == "red" || name == "green" || name == "blue" || name == "diffuse_red") {
-                ThrowBadInput(where + ": has colours per face, which berrysynth cannot read; move them to the vertices (MeshLab: Filters > Color Creation and Processing > Transfer Color: Face to Vertex)");
-            }
-        }
-    }
+    if (path.extension() == ".ply" || path.extension() == ".PLY") CheckPly(path, where);
     Assimp::Importer importer;
     // PreTransformVertices flattens the node hierarchy with its transforms; points and lines
     // are dropped by SortByPType + the ignore flags.

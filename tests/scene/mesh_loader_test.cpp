@@ -333,6 +333,12 @@ TEST(MeshLoaderTest, AssimpInternalCheckIsBadInputNotAbort) {
     EXPECT_NE(LoadError(path).find("assimp could not read this mesh (internal check '"), std::string::npos);
 }
 
+// Found by tools/fuzz (mesh target): a binary PLY whose data stops inside its one face made
+// assimp 5.2 read past the end of the file (SEGV). The data is now walked before assimp sees it.
+TEST(MeshLoaderTest, TruncatedBinaryPlyIsBadInputNotACrash) {
+    EXPECT_NE(LoadError(Fixture("truncated_list.ply")).find("is truncated: its binary data ends before the 3 'vertex' elements its header declares; re-export it"), std::string::npos);
+}
+
 // The axis comes from the file's nodes when the spec gives none; the spec's overrides them.
 TEST(MeshLoaderTest, SpecAxisOverridesTheFileNodesAndTheNodesServeWithout) {
     const fs::path dir = testing::ScratchDir();
