@@ -160,6 +160,10 @@ void CheckPly(const std::filesystem::path& path, const std::string& where) {
         }
         elements.back().properties.push_back(p);
     }
+    // A binary PLY without vertices sends assimp 5.2 past the end of the file too (tools/fuzz).
+    if (std::none_of(elements.begin(), elements.end(), [](const PlyElement& e) { return e.name == "vertex" && e.count > 0; })) {
+        bad("declares no vertices (no 'element vertex N' line with N > 0)");
+    }
     // ASCII is parsed with checks; assimp takes a mangled format word ("binary_little\x1fendian")
     // for binary, so anything else is walked, little-endian if it says so.
     if (!walkable || format.rfind("ascii", 0) == 0) return;

@@ -339,6 +339,12 @@ TEST(MeshLoaderTest, TruncatedBinaryPlyIsBadInputNotACrash) {
     EXPECT_NE(LoadError(Fixture("truncated_list.ply")).find("is truncated: its binary data ends before the 3 'vertex' elements its header declares; re-export it"), std::string::npos);
 }
 
+// Found by tools/fuzz (mesh target) after that fix: a binary PLY whose header declares no
+// element at all also crashed assimp 5.2 (SEGV in the release build, a timeout under the fuzzer).
+TEST(MeshLoaderTest, BinaryPlyWithoutVerticesIsBadInputNotACrash) {
+    EXPECT_NE(LoadError(Fixture("no_vertex_element.ply")).find("declares no vertices (no 'element vertex N' line with N > 0); re-export it"), std::string::npos);
+}
+
 // The axis comes from the file's nodes when the spec gives none; the spec's overrides them.
 TEST(MeshLoaderTest, SpecAxisOverridesTheFileNodesAndTheNodesServeWithout) {
     const fs::path dir = testing::ScratchDir();
