@@ -128,7 +128,6 @@ void CheckPly(const std::filesystem::path& path, const std::string& where) {
     std::istringstream header(file.substr(0, header_end));
     std::string line, format;
     std::vector<PlyElement> elements;
-    bool walkable = true;
     while (std::getline(header, line)) {
         std::istringstream words(line);
         std::string keyword;
@@ -153,8 +152,9 @@ void CheckPly(const std::filesystem::path& path, const std::string& where) {
             words >> name;
             p.size = PlyTypeSize(type);
         }
-        // A type name assimp does not know either fails one of its checks (aiAssertViolation).
-        walkable = walkable && p.size != 0 && (!list || p.count_size != 0);
+        // A type name assimp does not know sends it into an endless loop in an ASCII file and
+        // fails one of its checks in a binary one (tools/fuzz found both).
+        if (p.size == 0 || (list && p.count_size == 0)) bad("has a property of unknown type ('" + line + "'); PLY's types are char, uchar, short, ushort, int, uint, float, double and their int8...float64 names");
         if (elements.back().name == "face" && (name == "red" || name == "green" || name == "blue" || name == "diffuse_red")) {
             ThrowBadInput(where + ": has colours per face, which berrysynth cannot read; move them to the vertices (MeshLab: Filters > Color Creation and Processing > Transfer Color: Face to Vertex)");
         }
@@ -166,7 +166,7 @@ void CheckPly(const std::filesystem::path& path, const std::string& where) {
     }
     // ASCII is parsed with checks; assimp takes a mangled format word ("binary_little\x1fendian")
     // for binary, so anything else is walked, little-endian if it says so.
-    if (!walkable || format.rfind("ascii", 0) == 0) return;
+    if (format.rfind("ascii", 0) == 0) return;
     const bool little = format.find("little") != std::string::npos;
     size_t at = header_end + std::string_view("\nend_header").size();
     if (file.compare(at, 2, "\r\n") == 0) at += 2;

@@ -326,11 +326,12 @@ TEST(MeshLoaderTest, UnsupportedExtensionAndEmptyFileAreErrorsNamingTheFile) {
     EXPECT_NE(LoadError(dir / "empty.obj"), "");
 }
 
-// Found by tools/fuzz (mesh target): a binary PLY with a mistyped property type ("fgoat") makes
-// assimp 5.2's TriangulateProcess fail an internal check, whose default handler calls abort().
-TEST(MeshLoaderTest, AssimpInternalCheckIsBadInputNotAbort) {
-    const fs::path path = Fixture("mistyped_property.ply");
-    EXPECT_NE(LoadError(path).find("assimp could not read this mesh (internal check '"), std::string::npos);
+// Found by tools/fuzz (mesh target): a property of unknown type ("fgoat", "green") made assimp
+// 5.2's TriangulateProcess fail an internal check (abort) in a binary PLY and loop forever in
+// an ASCII one; such files are refused before assimp sees them.
+TEST(MeshLoaderTest, PlyPropertyOfUnknownTypeIsRefusedBeforeAssimp) {
+    EXPECT_NE(LoadError(Fixture("mistyped_property.ply")).find("has a property of unknown type ('property fgoat"), std::string::npos);
+    EXPECT_NE(LoadError(Fixture("unknown_property_type_ascii.ply")).find("has a property of unknown type ('property green y')"), std::string::npos);
 }
 
 // Found by tools/fuzz (mesh target): a binary PLY whose data stops inside its one face made
