@@ -132,6 +132,9 @@ void CheckPly(const std::filesystem::path& path, const std::string& where) {
         std::istringstream words(line);
         std::string keyword;
         words >> keyword;
+        if (keyword != "ply" && keyword != "format" && keyword != "comment" && keyword != "obj_info" && keyword != "element" && keyword != "property" && !keyword.empty()) {
+            bad("has a header line PLY does not know ('" + line.substr(0, 40) + "'); a header holds only format, comment, obj_info, element and property lines");
+        }
         if (keyword == "format") words >> format;
         if (keyword == "element") {
             PlyElement e;
@@ -166,9 +169,29 @@ void CheckPly(const std::filesystem::path& path, const std::string& where) {
     }
     // ASCII is parsed with checks; assimp takes a mangled format word ("binary_little\x1fendian")
     // for binary, so anything else is walked, little-endian if it says so.
-    if (format.rfind("ascii", 0) == 0) return;
-    const bool little = format.find("little") != std::string::npos;
     size_t at = header_end + std::string_view("\nend_header").size();
+    if (format.rfind("ascii", 0) == 0) {
+        // One line per element, a number per value, a list's length before its items.
+        std::istringstream body(file.substr(at));
+        std::getline(body, line);  // the rest of the end_header line
+        for (const PlyElement& e : elements) {
+            for (uint64_t k = 0; k < e.count; ++k) {
+                do {
+                    if (!std::getline(body, line)) bad("is truncated: its data ends before '" + e.name + "' element " + std::to_string(k) + " of the " + std::to_string(e.count) + " its header declares");
+                } while (line.find_first_not_of(" \t\r") == std::string::npos && !e.properties.empty());
+                std::istringstream values(line);
+                for (const PlyProperty& p : e.properties) {
+                    double n = 0;
+                    if (!(values >> n) || (p.count_size && (n < 0 || n != std::floor(n)))) bad("has a malformed '" + e.name + "' element " + std::to_string(k) + " ('" + line.substr(0, 40) + "')");
+                    for (double item, i = 0; p.count_size && i < n; ++i) {
+                        if (!(values >> item)) bad("has a malformed '" + e.name + "' element " + std::to_string(k) + " ('" + line.substr(0, 40) + "')");
+                    }
+                }
+            }
+        }
+        return;
+    }
+    const bool little = format.find("little") != std::string::npos;
     if (file.compare(at, 2, "\r\n") == 0) at += 2;
     else if (file.compare(at, 1, "\n") == 0) at += 1;
     for (const PlyElement& e : elements) {

@@ -334,16 +334,42 @@ TEST(MeshLoaderTest, PlyPropertyOfUnknownTypeIsRefusedBeforeAssimp) {
     EXPECT_NE(LoadError(Fixture("unknown_property_type_ascii.ply")).find("has a property of unknown type ('property green y')"), std::string::npos);
 }
 
-// Found by tools/fuzz (mesh target): a binary PLY whose data stops inside its one face made
-// assimp 5.2 read past the end of the file (SEGV). The data is now walked before assimp sees it.
-TEST(MeshLoaderTest, TruncatedBinaryPlyIsBadInputNotACrash) {
-    EXPECT_NE(LoadError(Fixture("truncated_list.ply")).find("is truncated: its binary data ends before the 3 'vertex' elements its header declares; re-export it"), std::string::npos);
+// Found by tools/fuzz (mesh target): binary PLYs whose data stops inside the elements their
+// header declares, or that declare no vertices, made assimp 5.2 read past the end of the file
+// (SEGV). The findings themselves (fixtures) now stop at their garbage header lines; clean
+// headers show each check.
+TEST(MeshLoaderTest, TruncatedOrEmptyBinaryPlyIsBadInputNotACrash) {
+    EXPECT_NE(LoadError(Fixture("truncated_list.ply")).find("has a header line PLY does not know ('properfloat y')"), std::string::npos);
+    EXPECT_NE(LoadError(Fixture("no_vertex_element.ply")).find("has a header line PLY does not know"), std::string::npos);
+    const std::string header = "ply\nformat binary_little_endian 1.0\n";
+    const std::string mesh = "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                             "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    const fs::path dir = testing::ScratchDir();
+    testing::Spit(dir / "short.ply", header + mesh + std::string(10, '\0'));
+    EXPECT_NE(LoadError(dir / "short.ply").find("is truncated: its binary data ends before the 3 'vertex' elements its header declares; re-export it"), std::string::npos);
+    // 36 bytes of vertices, then a face that claims 3 indices but holds 2.
+    testing::Spit(dir / "short_face.ply", header + mesh + std::string(36, '\0') + std::string(1, '\3') + std::string(8, '\0'));
+    EXPECT_NE(LoadError(dir / "short_face.ply").find("is truncated: its binary data ends inside 'face' element 0 of the 1 its header declares"), std::string::npos);
+    testing::Spit(dir / "no_vertices.ply", header + "end_header\n" + std::string(10, '\1'));
+    EXPECT_NE(LoadError(dir / "no_vertices.ply").find("declares no vertices (no 'element vertex N' line with N > 0); re-export it"), std::string::npos);
 }
 
-// Found by tools/fuzz (mesh target) after that fix: a binary PLY whose header declares no
-// element at all also crashed assimp 5.2 (SEGV in the release build, a timeout under the fuzzer).
-TEST(MeshLoaderTest, BinaryPlyWithoutVerticesIsBadInputNotACrash) {
-    EXPECT_NE(LoadError(Fixture("no_vertex_element.ply")).find("declares no vertices (no 'element vertex N' line with N > 0); re-export it"), std::string::npos);
+// Found by tools/fuzz (mesh target): ASCII PLYs with a stray header line, or data lines that do
+// not hold their element's values, sent assimp 5.2 into an endless loop.
+TEST(MeshLoaderTest, MalformedAsciiPlyIsBadInputNotAHang) {
+    const fs::path dir = testing::ScratchDir();
+    const std::string header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                               "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    testing::Spit(dir / "stray.ply", "ply\nformat ascii 1.0\nproperx\n" + header.substr(20));
+    EXPECT_NE(LoadError(dir / "stray.ply").find("has a header line PLY does not know ('properx')"), std::string::npos);
+    testing::Spit(dir / "short_line.ply", header + "0 0 0\n1 nt v0 0\n0 1 0\n3 0 1 2\n");
+    EXPECT_NE(LoadError(dir / "short_line.ply").find("has a malformed 'vertex' element 1 ('1 nt v0 0')"), std::string::npos);
+    testing::Spit(dir / "short_list.ply", header + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n");
+    EXPECT_NE(LoadError(dir / "short_list.ply").find("has a malformed 'face' element 0 ('3 0 1')"), std::string::npos);
+    testing::Spit(dir / "few_lines.ply", header + "0 0 0\n1 0 0\n");
+    EXPECT_NE(LoadError(dir / "few_lines.ply").find("is truncated: its data ends before 'vertex' element 2 of the 3 its header declares"), std::string::npos);
+    testing::Spit(dir / "good.ply", header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    EXPECT_EQ(LoadError(dir / "good.ply"), "");
 }
 
 // The axis comes from the file's nodes when the spec gives none; the spec's overrides them.
