@@ -1,9 +1,18 @@
 #include "scene/error.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 
 namespace berrysynth {
+
+std::string FormatNumber(double value) {
+    if (std::isnan(value)) return "NaN";
+    std::ostringstream out;
+    out << value;
+    return out.str();
+}
 
 std::string FileLoc::ToString() const {
     if (line <= 0) return file;

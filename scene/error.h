@@ -33,6 +33,9 @@ private:
     Kind kind_;
 };
 
+// A number as error messages show it: ostream's default form (6 significant digits), "NaN" for NaN.
+std::string FormatNumber(double value);
+
 // Bad input at a known location: "file:line:col: message".
 [[noreturn]] void ThrowAt(const FileLoc& loc, const std::string& message);
 [[noreturn]] void ThrowBadInput(const std::string& message);

@@ -113,10 +113,12 @@ struct PlyElement {
     std::vector<PlyProperty> properties;
 };
 
-// What assimp 5.2's PLY reader cannot survive is refused before it sees the file: a header
-// without end_header (or garbage named .ply) never returns, and binary data shorter than the
-// header's elements is read past its end (a crash; found by tools/fuzz). Colours per face are
-// refused too: assimp drops them and the mesh would render white.
+// What assimp 5.2's PLY reader cannot survive is refused before it sees the file (tools/fuzz
+// found most of it): a header without end_header, a stray header line or a property of unknown
+// type (endless loops or a failed internal check), no vertex element, and data shorter than the
+// header's elements, binary (read past the file's end) or ASCII (endless loop). Colours per face
+// are refused too: assimp drops them and the mesh would render white. The file is read whole
+// here and again by assimp; meshes are loaded once per run, so the second read was left.
 void CheckPly(const std::filesystem::path& path, const std::string& where) {
     std::ifstream in(path, std::ios::binary);
     const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -226,8 +228,9 @@ void CheckPly(const std::filesystem::path& path, const std::string& where) {
 }  // namespace berrysynth::scene
 
 // Debian builds assimp with ASSIMP_BUILD_DEBUG, so its internal checks (ai_assert) stay on and
-// abort the process; malformed files reach them (a binary PLY with a mistyped property fails
-// "numOut != pMesh->mNumFaces" in TriangulateProcess). libassimp exports this function and
+// abort the process; malformed files reach them (a binary PLY with a mistyped property failed
+// "numOut != pMesh->mNumFaces" in TriangulateProcess before CheckPly refused such files; other
+// formats may still). libassimp exports this function and
 // calls it through the PLT, so this definition replaces its own: the throw leaves the failed
 // step, assimp returns no scene and LoadMesh reports the check as bad input.
 namespace Assimp {

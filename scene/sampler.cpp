@@ -7,7 +7,6 @@
 #include <functional>
 #include <mutex>
 #include <numbers>
-#include <sstream>
 #include <thread>
 
 #include "scene/color.h"
@@ -151,11 +150,6 @@ struct PlacedFruit {
     int group_count = 0;  // fruit of its group in this frame, for the error message
 };
 
-std::string ShortNumber(double x) {
-    std::ostringstream s;
-    s << x;
-    return s.str();
-}
 
 struct PlacedPlant {
     Eigen::Isometry3d world_from_plant;
@@ -362,7 +356,7 @@ FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, 
             if (round == kOcclusionRounds) {
                 const OcclusionRange& range = *fruit[outside.front()].spec->occlusion;
                 ThrowAt(range.loc, "frame " + std::to_string(frame_index) + ": " + std::to_string(outside.size()) +
-                                       " fruit stay outside occlusion [" + ShortNumber(range.min) + ", " + ShortNumber(range.max) +
+                                       " fruit stay outside occlusion [" + FormatNumber(range.min) + ", " + FormatNumber(range.max) +
                                        "] after " + std::to_string(kOcclusionRounds) +
                                        " re-placements; widen the range, or move the fruit or the occluders so such occlusion is common");
             }

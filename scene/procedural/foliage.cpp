@@ -74,12 +74,6 @@ uint64_t StreamSeed(uint64_t seed, uint64_t stream) {
     return rng.Next();
 }
 
-std::string FormatNumber(float value) {
-    if (std::isnan(value)) return "NaN";
-    std::ostringstream out;
-    out << static_cast<double>(value);
-    return out.str();
-}
 
 void CheckRange(const std::string& name, float value, Range range) {
     if (value >= range.lo && value <= range.hi) return;  // NaN fails both comparisons

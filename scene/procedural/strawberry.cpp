@@ -791,19 +791,14 @@ double CaliperWidth(const std::vector<Vector3f>& points, size_t count, const Vec
     return best;
 }
 
-std::string Format(double v) {
-    std::ostringstream os;
-    os << v;
-    return os.str();
-}
 
 void CheckRange(const char* name, double value, double lo, double hi, bool lo_open,
                 const char* unit = "") {
     if (std::isnan(value)) ThrowBadInput(std::string("strawberry: ") + name + " is NaN");
     const bool low = lo_open ? !(value > lo) : !(value >= lo);
     if (low || !(value <= hi)) {
-        ThrowBadInput(std::string("strawberry: ") + name + " = " + Format(value) + " is outside " +
-                      (lo_open ? "(" : "[") + Format(lo) + ", " + Format(hi) + "]" + unit);
+        ThrowBadInput(std::string("strawberry: ") + name + " = " + FormatNumber(value) + " is outside " +
+                      (lo_open ? "(" : "[") + FormatNumber(lo) + ", " + FormatNumber(hi) + "]" + unit);
     }
 }
 

@@ -120,7 +120,7 @@ public:
     double Number(const YAML::Node& node, const std::string& what, double lo, double hi) const {
         const double value = Number(node, what);
         if (value < lo || value > hi) {
-            Fail(node, what + " must lie in [" + Format(lo) + ", " + Format(hi) + "], not " +
+            Fail(node, what + " must lie in [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "], not " +
                            node.Scalar());
         }
         return value;
@@ -193,8 +193,8 @@ public:
             s.min = n["min"] ? Number(n["min"], what + ".normal.min", lo, hi) : std::max(lo, -1e300);
             s.max = n["max"] ? Number(n["max"], what + ".normal.max", lo, hi) : std::min(hi, 1e300);
             if (s.min > s.max) Fail(n, what + ": normal min is above max; swap them");
-            if (lo > -1e300 && !n["min"] && s.a - 3 * s.b < lo) Fail(n, what + ": normal can fall below " + Format(lo) + "; add min: " + Format(lo));
-            if (hi < 1e300 && !n["max"] && s.a + 3 * s.b > hi) Fail(n, what + ": normal can rise above " + Format(hi) + "; add max: " + Format(hi));
+            if (lo > -1e300 && !n["min"] && s.a - 3 * s.b < lo) Fail(n, what + ": normal can fall below " + FormatNumber(lo) + "; add min: " + FormatNumber(lo));
+            if (hi < 1e300 && !n["max"] && s.a + 3 * s.b > hi) Fail(n, what + ": normal can rise above " + FormatNumber(hi) + "; add max: " + FormatNumber(hi));
             if (s.a + 3 * s.b < s.min || s.a - 3 * s.b > s.max) Fail(n, what + ": normal mean lies more than 3 std outside [min, max]");
         } else if (node["choice"]) {
             const YAML::Node c = node["choice"];
@@ -222,12 +222,6 @@ public:
     const std::filesystem::path& file() const { return file_; }
 
 private:
-    static std::string Format(double v) {
-        std::ostringstream s;
-        s << v;
-        return s.str();
-    }
-
     static bool Within(const YAML::Node& node, const YAML::Node& tree) {
         if (node.is(tree)) return true;
         if (tree.IsSequence()) {
