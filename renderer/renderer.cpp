@@ -1,6 +1,7 @@
 #include "renderer/renderer.h"
 
 #include <chrono>
+#include <future>
 
 #include "renderer/color_sensor.h"
 #include "renderer/depth_align.h"
@@ -42,19 +43,12 @@ RenderedFrame Renderer::Render(const scene::FrameDescription& frame) {
 }
 
 RenderedFrame Renderer::RenderPinhole(const scene::FrameDescription& frame) {
-    RenderedFrame out;
-    StageTimes& t = out.times;
-    Timed(t.raster_ms, [&] { rasterizer_->Draw(frame, out.color_bgr, out.raster_depth_m); });
-    Timed(t.ray_cast_ms, [&] { ray_caster_->Cast(frame, out.instance_ids, out.depth_m); });
-    t.bvh_ms = ray_caster_->last_build_ms();
-    t.ray_cast_ms -= t.bvh_ms;
-    Timed(t.silhouettes_ms, [&] { out.silhouettes = ray_caster_->FruitSilhouettes(frame); });
-    return out;
+    return DrawAndCast(frame, [&] { return ray_caster_->FruitSilhouettes(frame); });
 }
 
 RenderedFrame Renderer::RenderThroughLens(const scene::FrameDescription& frame) {
-    StageTimes t;
-    Timed(t.sensor_ms, [&] {
+    double lens_ms = 0;
+    Timed(lens_ms, [&] {
         const auto same_lens = [](const scene::CameraIntrinsics& a, const scene::CameraIntrinsics& b) {
             return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy && a.cx == b.cx &&
                    a.cy == b.cy && a.distortion == b.distortion && a.coeffs == b.coeffs;
@@ -65,15 +59,29 @@ RenderedFrame Renderer::RenderThroughLens(const scene::FrameDescription& frame) 
     });
     scene::FrameDescription pinhole_frame = frame;
     pinhole_frame.camera = lens_->pinhole();
-    RenderedFrame pinhole;
-    Timed(t.raster_ms, [&] { rasterizer_->Draw(pinhole_frame, pinhole.color_bgr, pinhole.raster_depth_m); });
-    Timed(t.ray_cast_ms, [&] { ray_caster_->Cast(pinhole_frame, pinhole.instance_ids, pinhole.depth_m); });
-    t.bvh_ms = ray_caster_->last_build_ms();
-    t.ray_cast_ms -= t.bvh_ms;
+    RenderedFrame pinhole = DrawAndCast(pinhole_frame, [&] { return lens_->FruitSilhouettes(*ray_caster_, pinhole_frame); });
     RenderedFrame out;
-    Timed(t.sensor_ms, [&] { out = lens_->Apply(pinhole); });
-    Timed(t.silhouettes_ms, [&] { out.silhouettes = lens_->FruitSilhouettes(*ray_caster_, pinhole_frame); });
-    out.times = t;
+    Timed(lens_ms, [&] { out = lens_->Apply(pinhole); });
+    out.silhouettes = std::move(pinhole.silhouettes);
+    out.times = pinhole.times;
+    out.times.sensor_ms += lens_ms;
+    return out;
+}
+
+RenderedFrame Renderer::DrawAndCast(const scene::FrameDescription& frame,
+                                    const std::function<std::vector<Silhouette>()>& silhouettes) {
+    RenderedFrame out;
+    StageTimes& t = out.times;
+    // The ray cast runs beside the raster: llvmpipe shades on its own threads but transforms and
+    // bins every triangle on this one, and the cast fills the core that leaves idle.
+    std::future<void> cast = std::async(std::launch::async, [&] {
+        Timed(t.ray_cast_ms, [&] { ray_caster_->Cast(frame, out.instance_ids, out.depth_m); });
+        t.bvh_ms = ray_caster_->last_build_ms();
+        t.ray_cast_ms -= t.bvh_ms;
+        if (silhouettes) Timed(t.silhouettes_ms, [&] { out.silhouettes = silhouettes(); });
+    });
+    Timed(t.raster_ms, [&] { rasterizer_->Draw(frame, out.color_bgr, out.raster_depth_m); });
+    cast.get();
     return out;
 }
 
@@ -89,10 +97,8 @@ cv::Mat Renderer::MeasureStereoDepth(const scene::FrameDescription& frame) {
     depth_frame.background_image.reset();  // where nothing is hit there is no depth either
     // The raster image from the left imager stands in for its IR image (dark and specular
     // dropout, renderer/stereo_depth.h).
-    cv::Mat left_bgr, left_raster_depth, left_ids, left_depth;
-    rasterizer_->Draw(depth_frame, left_bgr, left_raster_depth);
-    ray_caster_->Cast(depth_frame, left_ids, left_depth);
-    const cv::Mat measured = SimulateStereoDepth(*ray_caster_, depth_frame, left_depth, left_bgr,
+    const RenderedFrame left = DrawAndCast(depth_frame, nullptr);
+    const cv::Mat measured = SimulateStereoDepth(*ray_caster_, depth_frame, left.depth_m, left.color_bgr,
                                                  StereoDepthParams::ForRealSense(s.camera, s.stream), frame.seed)
                                  .depth_m;
     if (s.alignment == scene::DepthAlignment::kDepth) return measured;

@@ -7,6 +7,7 @@
 // the final colour image (renderer/color_sensor.h).
 #pragma once
 
+#include <functional>
 #include <memory>
 
 #include "renderer/rendered_frame.h"
@@ -32,6 +33,10 @@ public:
 private:
     RenderedFrame RenderPinhole(const scene::FrameDescription& frame);
     RenderedFrame RenderThroughLens(const scene::FrameDescription& frame);
+    // Raster and ray cast of a pinhole frame at once (the cast on a second thread), then
+    // `silhouettes` (when given) on the cast's thread.
+    RenderedFrame DrawAndCast(const scene::FrameDescription& frame,
+                              const std::function<std::vector<Silhouette>()>& silhouettes);
     // The depth image of a frame with stereo_depth: on the colour grid, or the depth stream's.
     cv::Mat MeasureStereoDepth(const scene::FrameDescription& frame);
 
