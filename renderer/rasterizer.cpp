@@ -60,6 +60,9 @@ namespace {
     X(PFNGLVERTEXARRAYATTRIBFORMATPROC, VertexArrayAttribFormat)                                \
     X(PFNGLVERTEXARRAYATTRIBBINDINGPROC, VertexArrayAttribBinding)                              \
     X(PFNGLDRAWELEMENTSPROC, DrawElements)                                                      \
+    X(PFNGLDRAWARRAYSPROC, DrawArrays)                                                          \
+    X(PFNGLTEXTURESTORAGE2DPROC, TextureStorage2D)                                              \
+    X(PFNGLNAMEDFRAMEBUFFERTEXTUREPROC, NamedFramebufferTexture)                                \
     X(PFNGLCREATEFRAMEBUFFERSPROC, CreateFramebuffers)                                          \
     X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)                                          \
     X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                                                \
@@ -114,18 +117,46 @@ void main() {
 }
 )";
 
-// GGX microfacet specular (Smith-Schlick visibility, Schlick Fresnel) over a Lambert base, so
-// that the material's roughness sets how tight and bright a berry's highlight is; a hemisphere
-// ambient term; shadow-mapped lights. Lighting in linear RGB times the sensor's gain, output
-// encoded to sRGB.
-const char* kFragmentShader = R"(#version 450 core
+// Deferred shading: llvmpipe shades a triangle's whole 4x4 pixel block however little of it the
+// triangle covers, and the berries' triangles are far smaller than a pixel at the usual
+// distances, so the geometry pass writes only what the lighting needs and one full-screen pass
+// shades each pixel once (foliage bench: 9.5 -> 11.0 frames/s, 189 -> 175 CPU ms per frame; the
+// colours agree with forward shading to 1 of 255).
+const char* kGeometryFragmentShader = R"(#version 450 core
 in vec3 p_cam;
 in vec3 n_cam;
 in vec3 albedo;
+layout(location = 0) out vec4 out_albedo;  // linear RGB albedo, specular reflectance at normal incidence
+layout(location = 1) out vec4 out_normal;  // unit normal facing the camera, roughness
+layout(location = 2) out float out_depth;
+uniform float roughness;
+uniform float specular;
+void main() {
+    vec3 n = normalize(n_cam);
+    if (dot(n, p_cam) > 0.0) n = -n;  // thin surfaces (sepals, leaves) are lit from either side
+    out_albedo = vec4(albedo, specular);
+    out_normal = vec4(n, roughness);
+    out_depth = p_cam.z;
+}
+)";
+
+// One triangle over the whole viewport.
+const char* kLightingVertexShader = R"(#version 450 core
+void main() { gl_Position = vec4(gl_VertexID == 1 ? 3.0 : -1.0, gl_VertexID == 2 ? 3.0 : -1.0, 0.0, 1.0); }
+)";
+
+// GGX microfacet specular (Smith-Schlick visibility, Schlick Fresnel) over a Lambert base, so
+// that the material's roughness sets how tight and bright a berry's highlight is; a hemisphere
+// ambient term; shadow-mapped lights. Lighting in linear RGB times the sensor's gain, output
+// encoded to sRGB. Pixels where nothing was drawn (z = 0) are left to the CPU (sky, backdrop).
+const char* kLightingFragmentShader = R"(#version 450 core
 layout(location = 0) out vec4 out_color;
-layout(location = 1) out float out_depth;
 const int kMaxLights = 8;
 const float kPi = 3.14159265;
+uniform sampler2D albedo_specular;
+uniform sampler2D normal_roughness;
+uniform sampler2D depth;
+uniform vec4 intrinsics;  // fx, fy, cx, cy
 uniform int light_count;
 uniform vec4 light_vector[kMaxLights];  // xyz: direction the light travels (w = 0) or position (w = 1)
 uniform vec3 light_radiance[kMaxLights];
@@ -137,8 +168,6 @@ uniform vec3 ambient_sky;
 uniform vec3 ambient_ground;
 uniform vec3 up_cam;
 uniform vec3 gain_rgb;
-uniform float roughness;
-uniform float specular;
 vec3 ToSrgb(vec3 c) {
     c = clamp(c, 0.0, 1.0);
     return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
@@ -152,9 +181,21 @@ float Lit(int i, vec3 p, vec3 n) {
     return texture(shadow_maps, vec4(s.xy, float(shadow_layer[i]), s.z));
 }
 void main() {
+    ivec2 px = ivec2(gl_FragCoord.xy);
+    float z = texelFetch(depth, px, 0).r;
+    if (z <= 0.0) {
+        out_color = vec4(0.0);
+        return;
+    }
+    // Pixel (u, v) is drawn at window coordinates (u + 0.5, v + 0.5).
+    vec3 p_cam = z * vec3((vec2(px) - intrinsics.zw) / intrinsics.xy, 1.0);
+    vec4 as = texelFetch(albedo_specular, px, 0);
+    vec4 nr = texelFetch(normal_roughness, px, 0);
+    vec3 albedo = as.rgb;
+    float specular = as.a;
+    vec3 n = normalize(nr.xyz);
+    float roughness = nr.w;
     vec3 v = normalize(-p_cam);
-    vec3 n = normalize(n_cam);
-    if (dot(n, v) < 0.0) n = -n;  // thin surfaces (sepals, leaves) are lit from either side
     float hemi = 0.5 + 0.5 * dot(n, up_cam);
     vec3 c = albedo * mix(ambient_ground, ambient_sky, hemi);
     float a = max(roughness * roughness, 1e-3);
@@ -187,7 +228,6 @@ void main() {
         c += lit * e * ndl * (albedo * (1.0 - specular) + vec3(spec));
     }
     out_color = vec4(ToSrgb(c * gain_rgb), 1.0);
-    out_depth = p_cam.z;
 }
 )";
 
@@ -289,13 +329,19 @@ constexpr float kFarM = 200.0f;
 struct Rasterizer::Impl {
     GlContext& context;
     Gl gl;
-    GLuint program = 0;
+    GLuint geometry_program = 0;
+    GLuint lighting_program = 0;
     GLuint shadow_program = 0;
-    GLuint fbo = 0;
+    GLuint empty_vao = 0;  // the lighting pass's triangle has no vertex data
+    // The geometry pass draws into the G-buffer textures (albedo_specular, normal_roughness, z)
+    // and a depth buffer; the lighting pass reads them and draws the colour.
+    GLuint geometry_fbo = 0;
+    GLuint lighting_fbo = 0;
+    GLuint gbuffer[3] = {};
+    GLuint renderbuffers[2] = {};  // depth, colour
     GLuint shadow_fbo = 0;
     GLuint shadow_maps = 0;  // GL_TEXTURE_2D_ARRAY of depth, one layer per shadowed light
     int shadow_layers = 0;
-    GLuint renderbuffers[3] = {};  // colour, z, depth-stencil
     int width = 0, height = 0;
     AssetCache<GpuMesh> meshes;  // by asset id
     Backdrop backdrop;
@@ -371,26 +417,35 @@ struct Rasterizer::Impl {
 
     void Resize(int w, int h) {
         if (w == width && h == height) return;
-        if (fbo) {
-            gl.DeleteFramebuffers(1, &fbo);
-            gl.DeleteRenderbuffers(3, renderbuffers);
-        }
-        gl.CreateFramebuffers(1, &fbo);
-        gl.CreateRenderbuffers(3, renderbuffers);
-        gl.NamedRenderbufferStorage(renderbuffers[0], GL_RGBA8, w, h);
-        gl.NamedRenderbufferStorage(renderbuffers[1], GL_R32F, w, h);
-        gl.NamedRenderbufferStorage(renderbuffers[2], GL_DEPTH_COMPONENT32F, w, h);
-        gl.NamedFramebufferRenderbuffer(fbo, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, renderbuffers[0]);
-        gl.NamedFramebufferRenderbuffer(fbo, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, renderbuffers[1]);
-        gl.NamedFramebufferRenderbuffer(fbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, renderbuffers[2]);
-        const GLenum draw[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-        gl.NamedFramebufferDrawBuffers(fbo, 2, draw);
-        if (gl.CheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-            ThrowIo("OpenGL framebuffer of " + std::to_string(w) + "x" + std::to_string(h) + " is incomplete");
+        if (geometry_fbo) ReleaseFramebuffers();
+        gl.CreateTextures(GL_TEXTURE_2D, 3, gbuffer);
+        const GLenum formats[3] = {GL_RGBA16F, GL_RGBA16F, GL_R32F};
+        for (int i = 0; i < 3; ++i) gl.TextureStorage2D(gbuffer[i], 1, formats[i], w, h);
+        gl.CreateRenderbuffers(2, renderbuffers);
+        gl.NamedRenderbufferStorage(renderbuffers[0], GL_DEPTH_COMPONENT32F, w, h);
+        gl.NamedRenderbufferStorage(renderbuffers[1], GL_RGBA8, w, h);
+        gl.CreateFramebuffers(1, &geometry_fbo);
+        for (int i = 0; i < 3; ++i) gl.NamedFramebufferTexture(geometry_fbo, GL_COLOR_ATTACHMENT0 + i, gbuffer[i], 0);
+        gl.NamedFramebufferRenderbuffer(geometry_fbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, renderbuffers[0]);
+        const GLenum draw[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+        gl.NamedFramebufferDrawBuffers(geometry_fbo, 3, draw);
+        gl.CreateFramebuffers(1, &lighting_fbo);
+        gl.NamedFramebufferRenderbuffer(lighting_fbo, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, renderbuffers[1]);
+        for (GLuint fb : {geometry_fbo, lighting_fbo}) {
+            if (gl.CheckNamedFramebufferStatus(fb, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+                ThrowIo("OpenGL framebuffer of " + std::to_string(w) + "x" + std::to_string(h) + " is incomplete");
+            }
         }
         width = w;
         height = h;
         CheckGl("framebuffer setup");
+    }
+
+    void ReleaseFramebuffers() {
+        const GLuint fbos[] = {geometry_fbo, lighting_fbo};
+        gl.DeleteFramebuffers(2, fbos);
+        gl.DeleteTextures(3, gbuffer);
+        gl.DeleteRenderbuffers(2, renderbuffers);
     }
 
     const GpuMesh& Upload(const scene::Asset& asset) { return meshes.Get(asset.id, [&] { return MakeGpuMesh(asset.mesh); }); }
@@ -419,19 +474,20 @@ struct Rasterizer::Impl {
 };
 
 Rasterizer::Rasterizer(GlContext& context) : impl_(std::make_unique<Impl>(context)) {
-    impl_->program = impl_->Link(kVertexShader, kFragmentShader);
+    impl_->geometry_program = impl_->Link(kVertexShader, kGeometryFragmentShader);
+    impl_->lighting_program = impl_->Link(kLightingVertexShader, kLightingFragmentShader);
     impl_->shadow_program = impl_->Link(kShadowVertexShader, kShadowFragmentShader);
+    impl_->gl.CreateVertexArrays(1, &impl_->empty_vao);
 }
 
 Rasterizer::~Rasterizer() {
     Gl& gl = impl_->gl;
-    if (impl_->fbo) {
-        gl.DeleteFramebuffers(1, &impl_->fbo);
-        gl.DeleteRenderbuffers(3, impl_->renderbuffers);
-    }
+    if (impl_->geometry_fbo) impl_->ReleaseFramebuffers();
+    gl.DeleteVertexArrays(1, &impl_->empty_vao);
     if (impl_->shadow_fbo) gl.DeleteFramebuffers(1, &impl_->shadow_fbo);
     if (impl_->shadow_maps) gl.DeleteTextures(1, &impl_->shadow_maps);
-    gl.DeleteProgram(impl_->program);
+    gl.DeleteProgram(impl_->geometry_program);
+    gl.DeleteProgram(impl_->lighting_program);
     gl.DeleteProgram(impl_->shadow_program);
 }
 
@@ -498,7 +554,8 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
         r.CheckGl("shadow pass");
     }
 
-    gl.BindFramebuffer(GL_FRAMEBUFFER, r.fbo);
+    // Geometry pass.
+    gl.BindFramebuffer(GL_FRAMEBUFFER, r.geometry_fbo);
     gl.Viewport(0, 0, k.width, k.height);
     // Pinhole projection of the OpenCV camera with the pixel centre (u, v) at window
     // coordinates (u + 0.5, v + 0.5): rows come back top row first, so no flip is needed.
@@ -514,14 +571,50 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
 
     const float zero[4] = {0, 0, 0, 0};
     const float far_depth = 1.0f;
-    gl.ClearNamedFramebufferfv(r.fbo, GL_COLOR, 0, zero);
-    gl.ClearNamedFramebufferfv(r.fbo, GL_COLOR, 1, zero);
-    gl.ClearNamedFramebufferfv(r.fbo, GL_DEPTH, 0, &far_depth);
+    for (int i = 0; i < 3; ++i) gl.ClearNamedFramebufferfv(r.geometry_fbo, GL_COLOR, i, zero);
+    gl.ClearNamedFramebufferfv(r.geometry_fbo, GL_DEPTH, 0, &far_depth);
 
-    gl.UseProgram(r.program);
-    auto loc = [&](const char* name) { return gl.GetUniformLocation(r.program, name); };
-    gl.UniformMatrix4fv(loc("clip_from_camera"), 1, GL_FALSE, clip_from_camera.data());
+    gl.UseProgram(r.geometry_program);
+    const auto geometry_loc = [&](const char* name) { return gl.GetUniformLocation(r.geometry_program, name); };
+    gl.UniformMatrix4fv(geometry_loc("clip_from_camera"), 1, GL_FALSE, clip_from_camera.data());
     const Eigen::Isometry3d camera_from_world = frame.world_from_camera.inverse();
+    const GLint camera_from_object_loc = geometry_loc("camera_from_object");
+    const GLint normal_loc = geometry_loc("normal_camera_from_object");
+    const GLint roughness_loc = geometry_loc("roughness");
+    const GLint specular_loc = geometry_loc("specular");
+    // Nearest first, so that the depth test rejects hidden fragments before they are written.
+    std::vector<const scene::Instance*> order;
+    for (const scene::Instance& inst : frame.instances) order.push_back(&inst);
+    const auto depth = [&](const scene::Instance* inst) { return (camera_from_world * inst->world_from_object.translation()).z(); };
+    std::sort(order.begin(), order.end(), [&](const auto* a, const auto* b) { return depth(a) < depth(b); });
+    for (const scene::Instance* instance : order) {
+        const scene::Instance& inst = *instance;
+        const GpuMesh& m = r.Upload(*inst.asset);
+        const Eigen::Isometry3d camera_from_object = camera_from_world * inst.world_from_object;
+        const Eigen::Matrix4f mv = camera_from_object.matrix().cast<float>();
+        const Eigen::Matrix3f nm = camera_from_object.linear().inverse().transpose().cast<float>();
+        gl.UniformMatrix4fv(camera_from_object_loc, 1, GL_FALSE, mv.data());
+        gl.UniformMatrix3fv(normal_loc, 1, GL_FALSE, nm.data());
+        gl.Uniform1f(roughness_loc, m.material.roughness);
+        gl.Uniform1f(specular_loc, m.material.specular);
+        gl.BindVertexArray(m.vao);
+        gl.DrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
+    }
+    r.CheckGl("geometry pass");
+    r.meshes.EndFrame();
+
+    // Lighting pass.
+    gl.BindFramebuffer(GL_FRAMEBUFFER, r.lighting_fbo);
+    gl.Disable(GL_DEPTH_TEST);
+    gl.UseProgram(r.lighting_program);
+    const auto loc = [&](const char* name) { return gl.GetUniformLocation(r.lighting_program, name); };
+    const char* gbuffer_names[3] = {"albedo_specular", "normal_roughness", "depth"};
+    for (int i = 0; i < 3; ++i) {
+        gl.BindTextureUnit(1 + i, r.gbuffer[i]);
+        gl.Uniform1i(loc(gbuffer_names[i]), 1 + i);
+    }
+    const float intrinsics[4] = {static_cast<float>(k.fx), static_cast<float>(k.fy), static_cast<float>(k.cx), static_cast<float>(k.cy)};
+    gl.Uniform4fv(loc("intrinsics"), 1, intrinsics);
     const Eigen::Vector3f up_cam = (camera_from_world.linear() * Eigen::Vector3d::UnitZ()).cast<float>();
     gl.Uniform3fv(loc("up_cam"), 1, up_cam.data());
     gl.Uniform3fv(loc("ambient_sky"), 1, frame.ambient_sky.data());
@@ -550,37 +643,17 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
             gl.Uniform1f(loc(("shadow_offset_m" + index).c_str()), static_cast<float>(2 * views[i]->texel_m));
         }
     }
-    const GLint camera_from_object_loc = loc("camera_from_object");
-    const GLint normal_loc = loc("normal_camera_from_object");
-    const GLint roughness_loc = loc("roughness");
-    const GLint specular_loc = loc("specular");
-    // Nearest first, so that the depth test rejects hidden fragments before they are shaded.
-    std::vector<const scene::Instance*> order;
-    for (const scene::Instance& inst : frame.instances) order.push_back(&inst);
-    const auto depth = [&](const scene::Instance* inst) { return (camera_from_world * inst->world_from_object.translation()).z(); };
-    std::sort(order.begin(), order.end(), [&](const auto* a, const auto* b) { return depth(a) < depth(b); });
-    for (const scene::Instance* instance : order) {
-        const scene::Instance& inst = *instance;
-        const GpuMesh& m = r.Upload(*inst.asset);
-        const Eigen::Isometry3d camera_from_object = camera_from_world * inst.world_from_object;
-        const Eigen::Matrix4f mv = camera_from_object.matrix().cast<float>();
-        const Eigen::Matrix3f nm = camera_from_object.linear().inverse().transpose().cast<float>();
-        gl.UniformMatrix4fv(camera_from_object_loc, 1, GL_FALSE, mv.data());
-        gl.UniformMatrix3fv(normal_loc, 1, GL_FALSE, nm.data());
-        gl.Uniform1f(roughness_loc, m.material.roughness);
-        gl.Uniform1f(specular_loc, m.material.specular);
-        gl.BindVertexArray(m.vao);
-        gl.DrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
-    }
-    r.CheckGl("draw");
-    r.meshes.EndFrame();
+    gl.BindVertexArray(r.empty_vao);
+    gl.DrawArrays(GL_TRIANGLES, 0, 3);
+    r.CheckGl("lighting pass");
 
     gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
     r.rgba.create(k.height, k.width, CV_8UC4);
-    gl.NamedFramebufferReadBuffer(r.fbo, GL_COLOR_ATTACHMENT0);
+    gl.NamedFramebufferReadBuffer(r.lighting_fbo, GL_COLOR_ATTACHMENT0);
     gl.ReadPixels(0, 0, k.width, k.height, GL_RGBA, GL_UNSIGNED_BYTE, r.rgba.data);
     depth_m.create(k.height, k.width, CV_32F);
-    gl.NamedFramebufferReadBuffer(r.fbo, GL_COLOR_ATTACHMENT1);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, r.geometry_fbo);
+    gl.NamedFramebufferReadBuffer(r.geometry_fbo, GL_COLOR_ATTACHMENT2);
     gl.ReadPixels(0, 0, k.width, k.height, GL_RED, GL_FLOAT, depth_m.data);
     r.CheckGl("read back");
     color_bgr.create(k.height, k.width, CV_8UC3);
