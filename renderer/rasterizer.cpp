@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -83,6 +84,7 @@ namespace {
     X(PFNGLTEXTUREPARAMETERFVPROC, TextureParameterfv)                                          \
     X(PFNGLBINDTEXTUREUNITPROC, BindTextureUnit)                                                \
     X(PFNGLPOLYGONOFFSETPROC, PolygonOffset)                                                    \
+    X(PFNGLSCISSORPROC, Scissor)                                                                \
     X(PFNGLUNIFORM1IVPROC, Uniform1iv)
 
 struct Gl {
@@ -163,6 +165,7 @@ uniform vec3 light_radiance[kMaxLights];
 uniform int shadow_layer[kMaxLights];          // -1: the light casts no shadow
 uniform mat4 shadow_from_camera[kMaxLights];   // into the light's shadow map, [0, 1]^3 after /w
 uniform float shadow_offset_m[kMaxLights];     // normal offset against self-shadowing
+uniform float shadow_extent[kMaxLights];       // the light's map is [0, extent]^2 of its layer
 uniform sampler2DArrayShadow shadow_maps;
 uniform vec3 ambient_sky;
 uniform vec3 ambient_ground;
@@ -178,6 +181,7 @@ float Lit(int i, vec3 p, vec3 n) {
     vec4 s = shadow_from_camera[i] * vec4(p + n * shadow_offset_m[i], 1.0);
     if (s.w <= 0.0) return 1.0;  // behind a point light
     s.xyz /= s.w;
+    if (max(s.x, s.y) > shadow_extent[i]) return 1.0;  // beyond the casters (below 0: the border)
     return texture(shadow_maps, vec4(s.xy, float(shadow_layer[i]), s.z));
 }
 void main() {
@@ -241,12 +245,14 @@ const char* kShadowFragmentShader = R"(#version 450 core
 void main() {}
 )";
 
-// Side of a light's square shadow map. The maps cover the casters' bounds only (fruit, stalks,
-// leaves; not the ground), so at the usual scene sizes (< 1 m) a texel is under 0.5 mm. At 1024
-// the shadows of stalks broke into dots on a close-up (scenes/pictures/berry_closeup.yaml);
-// 2048 cost ~5 ms more CPU per foliage frame than 1024, the pass itself ~15-30 ms (its
-// triangles, not its pixels, dominate).
+// Sides of a light's square shadow map. The maps cover the casters' bounds only (fruit, stalks,
+// leaves; not the ground) with texels of half a pixel's footprint at the nearest caster, in
+// powers of two between these. 2048 at the usual scene sizes (< 1 m) is a texel under 0.5 mm;
+// at 1024 the shadows of stalks broke into dots on a close-up (scenes/pictures/berry_closeup.yaml).
+// A lone berry needs only the smallest: filling a 2048 map with it took most of its frame's
+// raster time.
 constexpr int kShadowMapPx = 2048;
+constexpr int kMinShadowMapPx = 512;
 
 struct GpuMesh {
     GLuint vao = 0;
@@ -256,11 +262,14 @@ struct GpuMesh {
     scene::Bounds bounds;  // model coordinates: fits the shadow maps to the casters
 };
 
-// A light's view of the casters: world points to [0, 1]^3 after the divide by w (x, y on the
-// shadow map, z its depth), and the size of a map texel at the casters.
+// A light's view of the casters: world points to [0, extent]^2 x [0, 1] after the divide by w
+// (x, y on the shadow map's layer, of which it uses the lower left side x side texels; z its
+// depth), and the size of a map texel at the casters.
 struct ShadowView {
     Eigen::Matrix4d map_from_world;
+    int side;
     double texel_m;
+    double Extent() const { return static_cast<double>(side) / kShadowMapPx; }
 };
 
 // Directional lights look along their direction with an orthographic box around the casters;
@@ -268,7 +277,7 @@ struct ShadowView {
 // when they stand inside it (a cube map would be needed). The depth range spans every instance
 // so that all receivers fall inside it.
 std::optional<ShadowView> FitShadowView(const scene::Light& light, const Eigen::AlignedBox3d& casters,
-                                        const Eigen::AlignedBox3d& everything) {
+                                        const Eigen::AlignedBox3d& everything, double wanted_texel_m) {
     using Eigen::Vector3d;
     const auto corners = [](const Eigen::AlignedBox3d& b) {
         std::array<Vector3d, 8> c;
@@ -277,7 +286,7 @@ std::optional<ShadowView> FitShadowView(const scene::Light& light, const Eigen::
     };
     Eigen::Matrix4d map_from_light = Eigen::Matrix4d::Zero();
     Eigen::Isometry3d light_from_world = Eigen::Isometry3d::Identity();
-    double texel_m = 0;
+    double extent_m = 0;  // of the map at the casters
     const auto frame_along = [&](const Vector3d& z, const Vector3d& origin) {
         const Vector3d x = z.unitOrthogonal(), y = z.cross(x);
         light_from_world.linear().row(0) = x;
@@ -299,7 +308,7 @@ std::optional<ShadowView> FitShadowView(const scene::Light& light, const Eigen::
             map_from_light(a, 3) = -box.min()[a] / size[a];
         }
         map_from_light(3, 3) = 1;
-        texel_m = size.head<2>().maxCoeff() / kShadowMapPx;
+        extent_m = size.head<2>().maxCoeff();
     } else {
         const Vector3d centre = casters.center();
         const double radius = 0.5 * casters.diagonal().norm();
@@ -316,9 +325,15 @@ std::optional<ShadowView> FitShadowView(const scene::Light& light, const Eigen::
         map_from_light(2, 2) = far_m / (far_m - near_m);
         map_from_light(2, 3) = -far_m * near_m / (far_m - near_m);
         map_from_light(3, 2) = 1;
-        texel_m = 2 * distance * tan_half / kShadowMapPx;
+        extent_m = 2 * distance * tan_half;
     }
-    return ShadowView{map_from_light * light_from_world.matrix(), texel_m};
+    int side = kShadowMapPx;
+    if (wanted_texel_m > 0) {
+        for (side = kMinShadowMapPx; side < kShadowMapPx && extent_m / side > wanted_texel_m;) side *= 2;
+    }
+    ShadowView view{map_from_light * light_from_world.matrix(), side, extent_m / side};
+    view.map_from_world.topRows<2>() *= view.Extent();
+    return view;
 }
 
 constexpr float kNearM = 0.005f;
@@ -503,7 +518,12 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
 
     // Shadow maps first: one depth-only pass per shadowed light over the casters (not the
     // ground, which has nothing beneath it to shadow).
+    // The lighting pass shades only the image rectangle that the instances' bounds cover (all of
+    // it when a bound reaches behind the camera).
+    const Eigen::Isometry3d camera_from_world = frame.world_from_camera.inverse();
     Eigen::AlignedBox3d casters, everything;
+    Eigen::AlignedBox2d drawn;
+    bool drawn_everywhere = false;
     for (const scene::Instance& inst : frame.instances) {
         const scene::Bounds& b = r.Upload(*inst.asset).bounds;
         for (int i = 0; i < 8; ++i) {
@@ -511,15 +531,24 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
             const Eigen::Vector3d w = inst.world_from_object * c;
             everything.extend(w);
             if (inst.category != scene::Category::kGround) casters.extend(w);
+            const Eigen::Vector3d p = camera_from_world * w;
+            if (p.z() < kNearM) drawn_everywhere = true;
+            else drawn.extend(Eigen::Vector2d(k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy));
         }
     }
+    double nearest_caster_m = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 8 && !casters.isEmpty(); ++i) {
+        nearest_caster_m = std::min(nearest_caster_m, (camera_from_world * casters.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i))).z());
+    }
+    // 0 (the finest map) when the camera stands among the casters.
+    const double wanted_texel_m = 0.5 * std::max(nearest_caster_m, 0.0) / std::max(k.fx, k.fy);
     const int light_count = std::min<int>(kMaxLights, static_cast<int>(frame.lights.size()));
     std::vector<std::optional<ShadowView>> views(light_count);
     int layers = 0;
     GLint shadow_layer[kMaxLights];
     std::fill(std::begin(shadow_layer), std::end(shadow_layer), -1);
     for (int i = 0; i < light_count && !casters.isEmpty(); ++i) {
-        if (frame.lights[i].shadows) views[i] = FitShadowView(frame.lights[i], casters, everything);
+        if (frame.lights[i].shadows) views[i] = FitShadowView(frame.lights[i], casters, everything, wanted_texel_m);
         if (views[i]) shadow_layer[i] = layers++;
     }
     r.ReserveShadowMaps(std::max(layers, 1));
@@ -530,6 +559,7 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
         // Slope-scaled offset against acne on the casters' own lit faces.
         gl.Enable(GL_POLYGON_OFFSET_FILL);
         gl.PolygonOffset(2.0f, 4.0f);
+        gl.Enable(GL_SCISSOR_TEST);
         const GLint clip_loc = gl.GetUniformLocation(r.shadow_program, "clip_from_object");
         // The map's [0, 1]^3 back to clip space.
         Eigen::Matrix4d clip_from_map = 2 * Eigen::Matrix4d::Identity();
@@ -539,6 +569,8 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
         for (int i = 0; i < light_count; ++i) {
             if (!views[i]) continue;
             gl.NamedFramebufferTextureLayer(r.shadow_fbo, GL_DEPTH_ATTACHMENT, r.shadow_maps, 0, shadow_layer[i]);
+            // The used texels and a row and column beyond (which 2x2 filtering at the edge reads).
+            gl.Scissor(0, 0, views[i]->side + 1, views[i]->side + 1);
             gl.ClearNamedFramebufferfv(r.shadow_fbo, GL_DEPTH, 0, &far_depth);
             const Eigen::Matrix4d clip_from_world = clip_from_map * views[i]->map_from_world;
             for (const scene::Instance& inst : frame.instances) {
@@ -551,6 +583,7 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
             }
         }
         gl.Disable(GL_POLYGON_OFFSET_FILL);
+        gl.Disable(GL_SCISSOR_TEST);
         r.CheckGl("shadow pass");
     }
 
@@ -571,13 +604,13 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
 
     const float zero[4] = {0, 0, 0, 0};
     const float far_depth = 1.0f;
-    for (int i = 0; i < 3; ++i) gl.ClearNamedFramebufferfv(r.geometry_fbo, GL_COLOR, i, zero);
+    // Albedo and normals are read only where z says something was drawn.
+    gl.ClearNamedFramebufferfv(r.geometry_fbo, GL_COLOR, 2, zero);
     gl.ClearNamedFramebufferfv(r.geometry_fbo, GL_DEPTH, 0, &far_depth);
 
     gl.UseProgram(r.geometry_program);
     const auto geometry_loc = [&](const char* name) { return gl.GetUniformLocation(r.geometry_program, name); };
     gl.UniformMatrix4fv(geometry_loc("clip_from_camera"), 1, GL_FALSE, clip_from_camera.data());
-    const Eigen::Isometry3d camera_from_world = frame.world_from_camera.inverse();
     const GLint camera_from_object_loc = geometry_loc("camera_from_object");
     const GLint normal_loc = geometry_loc("normal_camera_from_object");
     const GLint roughness_loc = geometry_loc("roughness");
@@ -641,10 +674,23 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
             gl.UniformMatrix4fv(loc(("shadow_from_camera" + index).c_str()), 1, GL_FALSE, m.data());
             // Two texels along the normal: enough to clear the map's steps on curved skin.
             gl.Uniform1f(loc(("shadow_offset_m" + index).c_str()), static_cast<float>(2 * views[i]->texel_m));
+            gl.Uniform1f(loc(("shadow_extent" + index).c_str()), static_cast<float>(views[i]->Extent()));
         }
     }
     gl.BindVertexArray(r.empty_vao);
+    if (!drawn_everywhere) {
+        cv::Rect rect;  // empty when nothing is drawn
+        if (!drawn.isEmpty()) {
+            const Eigen::Vector2d lo = drawn.min().cwiseMax(0.0).cwiseMin(Eigen::Vector2d(k.width, k.height)).array().floor();
+            const Eigen::Vector2d hi = drawn.max().cwiseMax(0.0).cwiseMin(Eigen::Vector2d(k.width, k.height)).array().ceil();
+            rect = cv::Rect(cv::Point(static_cast<int>(lo.x()), static_cast<int>(lo.y())), cv::Point(static_cast<int>(hi.x()) + 1, static_cast<int>(hi.y()) + 1)) &
+                   cv::Rect(0, 0, k.width, k.height);
+        }
+        gl.Enable(GL_SCISSOR_TEST);
+        gl.Scissor(rect.x, rect.y, rect.width, rect.height);
+    }
     gl.DrawArrays(GL_TRIANGLES, 0, 3);
+    gl.Disable(GL_SCISSOR_TEST);
     r.CheckGl("lighting pass");
 
     gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
