@@ -85,6 +85,7 @@ namespace {
     X(PFNGLBINDTEXTUREUNITPROC, BindTextureUnit)                                                \
     X(PFNGLPOLYGONOFFSETPROC, PolygonOffset)                                                    \
     X(PFNGLSCISSORPROC, Scissor)                                                                \
+    X(PFNGLFRONTFACEPROC, FrontFace)                                                            \
     X(PFNGLUNIFORM1IVPROC, Uniform1iv)
 
 struct Gl {
@@ -260,6 +261,9 @@ struct GpuMesh {
     GLsizei index_count = 0;
     scene::Material material;
     scene::Bounds bounds;  // model coordinates: fits the shadow maps to the casters
+    // Back faces culled (scene::IsClosedOutward): procedural berries are closed shells, and
+    // their triangles were most of the foliage bench frame's.
+    bool cull_back_faces = false;
 };
 
 // A light's view of the casters: world points to [0, extent]^2 x [0, 1] after the divide by w
@@ -463,12 +467,23 @@ struct Rasterizer::Impl {
         gl.DeleteRenderbuffers(2, renderbuffers);
     }
 
+    void Draw(const GpuMesh& m) {
+        if (m.cull_back_faces) {
+            gl.Enable(GL_CULL_FACE);
+        } else {
+            gl.Disable(GL_CULL_FACE);
+        }
+        gl.BindVertexArray(m.vao);
+        gl.DrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
+    }
+
     const GpuMesh& Upload(const scene::Asset& asset) { return meshes.Get(asset.id, [&] { return MakeGpuMesh(asset.mesh); }); }
 
     GpuMesh MakeGpuMesh(const scene::Mesh& m) {
         GpuMesh g;
         g.material = m.material;
         g.bounds = scene::ComputeBounds(m);
+        g.cull_back_faces = scene::IsClosedOutward(m);
         g.index_count = static_cast<GLsizei>(3 * m.triangles.size());
         gl.CreateVertexArrays(1, &g.vao);
         gl.CreateBuffers(4, g.buffers);
@@ -514,6 +529,10 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
     r.Resize(k.width, k.height);
     gl.Enable(GL_DEPTH_TEST);
     gl.DepthFunc(GL_LESS);
+    // Both the camera and the lights' shadow views look along +z of a right-handed frame
+    // (OpenCV's camera convention), which mirrors OpenGL's: faces wound counter-clockwise seen
+    // from outside reach the window clockwise.
+    gl.FrontFace(GL_CW);
     gl.Disable(GL_CULL_FACE);
 
     // Shadow maps first: one depth-only pass per shadowed light over the casters (not the
@@ -578,12 +597,12 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
                 const GpuMesh& m = r.Upload(*inst.asset);
                 const Eigen::Matrix4f clip_from_object = (clip_from_world * inst.world_from_object.matrix()).cast<float>();
                 gl.UniformMatrix4fv(clip_loc, 1, GL_FALSE, clip_from_object.data());
-                gl.BindVertexArray(m.vao);
-                gl.DrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
+                r.Draw(m);
             }
         }
         gl.Disable(GL_POLYGON_OFFSET_FILL);
         gl.Disable(GL_SCISSOR_TEST);
+        gl.Disable(GL_CULL_FACE);
         r.CheckGl("shadow pass");
     }
 
@@ -630,9 +649,9 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
         gl.UniformMatrix3fv(normal_loc, 1, GL_FALSE, nm.data());
         gl.Uniform1f(roughness_loc, m.material.roughness);
         gl.Uniform1f(specular_loc, m.material.specular);
-        gl.BindVertexArray(m.vao);
-        gl.DrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
+        r.Draw(m);
     }
+    gl.Disable(GL_CULL_FACE);
     r.CheckGl("geometry pass");
     r.meshes.EndFrame();
 

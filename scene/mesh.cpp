@@ -1,6 +1,11 @@
 #include "scene/mesh.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cstdint>
+#include <numeric>
+#include <unordered_map>
+#include <vector>
 
 #include "scene/error.h"
 
@@ -32,6 +37,41 @@ Bounds ComputeBounds(const Mesh& mesh) {
         b.max = b.max.cwiseMax(p);
     }
     return b;
+}
+
+bool IsClosedOutward(const Mesh& mesh) {
+    if (mesh.triangles.empty()) return false;
+    std::unordered_map<uint64_t, int> directed;  // (from << 32 | to) -> occurrences
+    directed.reserve(3 * mesh.triangles.size());
+    const auto key = [](int from, int to) { return static_cast<uint64_t>(from) << 32 | static_cast<uint32_t>(to); };
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+        for (int k = 0; k < 3; ++k) {
+            if (++directed[key(t[k], t[(k + 1) % 3])] > 1) return false;
+        }
+    }
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+        for (int k = 0; k < 3; ++k) {
+            if (!directed.contains(key(t[(k + 1) % 3], t[k]))) return false;
+        }
+    }
+    // Parts by union-find over the vertices; each part's volume by the divergence theorem.
+    std::vector<int> parent(mesh.positions.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    const auto root = [&](int v) {
+        while (parent[v] != v) v = parent[v] = parent[parent[v]];
+        return v;
+    };
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+        parent[root(t[1])] = root(t[0]);
+        parent[root(t[2])] = root(t[0]);
+    }
+    std::unordered_map<int, double> volume;
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+        const Eigen::Vector3d a = mesh.positions[t[0]].cast<double>(), b = mesh.positions[t[1]].cast<double>(),
+                              c = mesh.positions[t[2]].cast<double>();
+        volume[root(t[0])] += a.dot(b.cross(c)) / 6;
+    }
+    return std::all_of(volume.begin(), volume.end(), [](const auto& part) { return part.second > 0; });
 }
 
 void ComputeVertexNormals(Mesh& mesh) {

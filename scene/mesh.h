@@ -35,6 +35,11 @@ struct Bounds {
 };
 Bounds ComputeBounds(const Mesh& mesh);
 
+// True when every connected part of the mesh is a closed shell wound outward: each directed edge
+// occurs once and its reverse once, and each part encloses a positive volume. From outside such
+// a mesh only its front faces can be seen, so a renderer may cull the back ones.
+bool IsClosedOutward(const Mesh& mesh);
+
 // Replaces normals by area-weighted vertex normals of the triangles.
 void ComputeVertexNormals(Mesh& mesh);
 
