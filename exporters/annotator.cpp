@@ -131,16 +131,18 @@ FrameRecord Annotate(const scene::FrameDescription& frame, const renderer::Rende
     }
 
     const Eigen::Isometry3d camera_from_world = frame.world_from_camera.inverse();
+    std::unordered_map<uint16_t, Rle> masks = EncodeLabels(rendered.instance_ids);
     size_t silhouette = 0;
     for (size_t k = 0; k < frame.instances.size(); ++k) {
         const scene::Instance& inst = frame.instances[k];
         if (inst.category != scene::Category::kFruit) continue;
         const renderer::Silhouette& s = rendered.silhouettes[silhouette++];
         BERRYSYNTH_CHECK(s.instance_id == inst.instance_id && inst.asset->axis.has_value());
+        const auto mask = masks.find(inst.instance_id);
+        if (mask == masks.end()) continue;  // COCO has no empty masks: a hidden fruit gets no label
         AnnotationRecord a;
-        a.segmentation = EncodeLabel(rendered.instance_ids, inst.instance_id);
+        a.segmentation = std::move(mask->second);
         a.area = a.segmentation.Area();
-        if (a.area == 0) continue;  // COCO has no empty masks: a hidden fruit gets no label
         a.id = frame.frame_index * kAnnotationIdStride + static_cast<int64_t>(k) + 1;
         a.image_id = im.id;
         a.category_id = static_cast<int>(scene::Category::kFruit);

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace berrysynth::exporters {
@@ -21,7 +22,9 @@ struct Rle {
     bool operator==(const Rle&) const = default;
 };
 
-// Encodes the pixels of `labels` (CV_16U) equal to `value`.
+// Encodes, in one pass over `labels` (CV_16U), the mask of every non-zero value that occurs.
+std::unordered_map<uint16_t, Rle> EncodeLabels(const cv::Mat& labels);
+// Encodes the pixels of `labels` equal to `value` (EncodeLabels' mask of it, or an empty one).
 Rle EncodeLabel(const cv::Mat& labels, uint16_t value);
 // Encodes a CV_8U mask (non-zero = set).
 Rle EncodeMask(const cv::Mat& mask);

@@ -61,6 +61,33 @@ TEST(RleTest, EncodeLabelSelectsOneValue) {
     EXPECT_EQ(EncodeLabel(labels, 3).counts, (std::vector<uint32_t>{2, 1, 1}));
 }
 
+TEST(RleTest, EncodeLabelsMatchesEachMaskAlone) {
+    // Blobs of 12 labels and single pixels, with labels in the first and the last pixel.
+    cv::Mat labels = cv::Mat::zeros(37, 29, CV_16U);
+    cv::RNG rng(5);
+    for (int i = 0; i < 60; ++i) {
+        const cv::Point p(rng.uniform(0, labels.cols), rng.uniform(0, labels.rows));
+        cv::circle(labels, p, rng.uniform(0, 5), cv::Scalar(rng.uniform(1, 13)), cv::FILLED);
+    }
+    labels.at<uint16_t>(0, 0) = 40;
+    labels.at<uint16_t>(36, 28) = 41;
+    const std::unordered_map<uint16_t, Rle> all = EncodeLabels(labels);
+    int present = 0;
+    for (uint16_t v = 1; v <= 41; ++v) {
+        const cv::Mat mask = labels == v;
+        if (cv::countNonZero(mask) == 0) {
+            EXPECT_FALSE(all.contains(v)) << v;
+            EXPECT_EQ(EncodeLabel(labels, v).counts, std::vector<uint32_t>{37 * 29}) << v;
+            continue;
+        }
+        ++present;
+        ASSERT_TRUE(all.contains(v)) << v;
+        EXPECT_EQ(all.at(v), EncodeMask(mask)) << v;
+    }
+    EXPECT_EQ(present, static_cast<int>(all.size()));
+    EXPECT_GE(present, 10);
+}
+
 TEST(RleTest, RejectsMalformedStrings) {
     EXPECT_FALSE(FromCompressedString("255", 4, 4).has_value());    // sums to 12, not 16
     EXPECT_FALSE(FromCompressedString("2\x7f", 4, 3).has_value());  // outside '0'..'o'

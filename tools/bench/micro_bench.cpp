@@ -29,9 +29,7 @@ BENCHMARK(BM_EncodeLabel);
 
 void BM_EncodeAllLabels(benchmark::State& state) {
     const cv::Mat ids = InstanceMap();
-    for (auto _ : state) {
-        for (uint16_t v = 1; v <= 20; ++v) benchmark::DoNotOptimize(EncodeLabel(ids, v));
-    }
+    for (auto _ : state) benchmark::DoNotOptimize(EncodeLabels(ids));
 }
 BENCHMARK(BM_EncodeAllLabels);
 
