@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -61,6 +62,33 @@ void CameraRays(const scene::CameraIntrinsics& k, int tx, int ty, int x_end, int
     }
 }
 
+// What the alpha filter of a textured mesh's geometry needs: its own copies, since a cached BVH
+// may outlive the asset it was built from.
+struct AlphaMask {
+    std::shared_ptr<const scene::Texture> texture;
+    std::vector<Eigen::Vector2f> corner_uvs;  // 3 per triangle
+};
+
+// Embree's intersection and occlusion filter for packets of any width: a hit on a hole of the
+// texture (Texture::Covers, the raster's discard rule) is rejected and the ray goes on.
+void AlphaFilter(const RTCFilterFunctionNArguments* args) {
+    const auto* mask = static_cast<const AlphaMask*>(args->geometryUserPtr);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+        const float b1 = RTCHitN_u(args->hit, args->N, i), b2 = RTCHitN_v(args->hit, args->N, i);
+        const Eigen::Vector2f* uv = &mask->corner_uvs[3 * static_cast<size_t>(prim)];
+        const Eigen::Vector2f at = (1.0f - b1 - b2) * uv[0] + b1 * uv[1] + b2 * uv[2];
+        if (!mask->texture->Covers(at.x(), at.y())) args->valid[i] = 0;
+    }
+}
+
+// A bottom-level BVH and, for a mesh with a texture, its alpha filter's data.
+struct Blas {
+    RTCScene scene = nullptr;
+    std::unique_ptr<AlphaMask> alpha;
+};
+
 }  // namespace
 
 struct RayCaster::Impl {
@@ -69,7 +97,7 @@ struct RayCaster::Impl {
     // Declared before the scenes so that it is released after them.
     std::unique_ptr<RTCDeviceTy, void (*)(RTCDevice)> device_owner{nullptr, rtcReleaseDevice};
     RTCDevice device = nullptr;
-    AssetCache<RTCScene> blas{[](RTCScene& s) { rtcReleaseScene(s); }};  // bottom level, by asset id
+    AssetCache<Blas> blas{[](Blas& b) { rtcReleaseScene(b.scene); }};  // bottom level, by asset id
     RTCScene top = nullptr;
     double last_build_ms = 0;
 
@@ -81,10 +109,11 @@ struct RayCaster::Impl {
         }
     }
 
-    RTCScene AssetScene(const scene::Asset& asset) { return blas.Get(asset.id, [&] { return BuildScene(asset.mesh); }); }
+    RTCScene AssetScene(const scene::Asset& asset) { return blas.Get(asset.id, [&] { return BuildScene(asset.mesh); }).scene; }
 
-    RTCScene BuildScene(const scene::Mesh& m) {
-        RTCScene s = rtcNewScene(device);
+    Blas BuildScene(const scene::Mesh& m) {
+        Blas b;
+        RTCScene s = b.scene = rtcNewScene(device);
         rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_HIGH);
         RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
         auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.positions.size()));
@@ -93,12 +122,24 @@ struct RayCaster::Impl {
         for (size_t i = 0; i < m.triangles.size(); ++i) {
             for (int k = 0; k < 3; ++k) idx[3 * i + k] = static_cast<unsigned>(m.triangles[i][k]);
         }
+        // Only textured meshes pay for a filter: Embree calls it on every candidate hit.
+        if (m.texture) {
+            BERRYSYNTH_CHECK(m.uvs.size() == m.positions.size());
+            b.alpha = std::make_unique<AlphaMask>();
+            b.alpha->texture = m.texture;
+            for (const Eigen::Vector3i& t : m.triangles) {
+                for (int k = 0; k < 3; ++k) b.alpha->corner_uvs.push_back(m.uvs[t[k]]);
+            }
+            rtcSetGeometryUserData(g, b.alpha.get());
+            rtcSetGeometryIntersectFilterFunction(g, AlphaFilter);
+            rtcSetGeometryOccludedFilterFunction(g, AlphaFilter);
+        }
         rtcCommitGeometry(g);
         rtcAttachGeometry(s, g);
         rtcReleaseGeometry(g);
         rtcCommitScene(s);
         Check("building the BVH of a mesh");
-        return s;
+        return b;
     }
 };
 

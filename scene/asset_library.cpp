@@ -49,7 +49,7 @@ uint64_t HashParams(const StrawberryParams& p) {
 }
 
 uint64_t HashParams(const PlantParams& p) {
-    const double fields[] = {static_cast<double>(p.leaf_count), p.leaf.leaflet_length_m, p.lod};
+    const double fields[] = {static_cast<double>(p.leaf_count), p.leaf.leaflet_length_m, p.lod, static_cast<double>(p.leaves)};
     uint64_t h = SplitMix64(p.seed ^ 0x706c616e74ull);  // "plant": never equal to a berry's hash
     for (double f : fields) {
         uint64_t bits;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <numeric>
 #include <unordered_map>
@@ -11,7 +12,16 @@
 
 namespace berrysynth::scene {
 
+size_t Texture::Texel(float u, float v) const {
+    const auto wrap = [](float t, int n) {
+        const int i = static_cast<int>(std::floor((t - std::floor(t)) * static_cast<float>(n)));
+        return std::clamp(i, 0, n - 1);
+    };
+    return 4 * (static_cast<size_t>(wrap(1.0f - v, height)) * width + wrap(u, width));
+}
+
 void Mesh::Append(const Mesh& other) {
+    BERRYSYNTH_CHECK(other.texture == nullptr || other.texture == texture);
     const int offset = static_cast<int>(positions.size());
     positions.insert(positions.end(), other.positions.begin(), other.positions.end());
     normals.insert(normals.end(), other.normals.begin(), other.normals.end());

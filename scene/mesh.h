@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,21 @@ struct Material {
     float specular = 0.04f;  // reflectance at normal incidence
 };
 
+// An 8-bit RGBA image whose alpha is coverage: a leaf card's texture. Colour is sRGB-coded,
+// alpha linear. Both render passes look texels up with Texel(), the raster's shader with the
+// same formula (renderer/rasterizer.cpp), so that they agree on every hole.
+struct Texture {
+    int width = 0;
+    int height = 0;
+    std::vector<uint8_t> rgba;  // row-major, top row first, 4 bytes per texel
+
+    // The texel (u, v) falls in: nearest, repeating outside [0, 1]; v = 0 is the bottom row
+    // (the OBJ and assimp convention). Returns the index of its first byte.
+    size_t Texel(float u, float v) const;
+    // Whether (u, v) is surface: alpha >= 128 (glTF's default alphaCutoff 0.5).
+    bool Covers(float u, float v) const { return rgba[Texel(u, v) + 3] >= 128; }
+};
+
 struct Mesh {
     std::vector<Eigen::Vector3f> positions;  // metres, model coordinates
     std::vector<Eigen::Vector3f> normals;    // unit, outward; same size as positions
@@ -21,9 +37,15 @@ struct Mesh {
     std::vector<Eigen::Vector2f> uvs;        // optional: empty or same size as positions
     std::vector<Eigen::Vector3i> triangles;  // counter-clockwise seen from outside
     Material material;
+    // Optional, for every triangle through `uvs` (which it needs): the albedo is colour times
+    // the texel's (linear) colour, and texels of alpha < 128 are holes (Texture::Covers). Only
+    // textures with holes are kept; opaque ones are baked into `colors` (scene/mesh_loader.h).
+    // Shared: copies of a mesh share its texture.
+    std::shared_ptr<const Texture> texture;
 
     size_t TriangleCount() const { return triangles.size(); }
-    void Append(const Mesh& other);  // keeps this mesh's material
+    // Keeps this mesh's material and texture; `other` must have no texture or the same one.
+    void Append(const Mesh& other);
 };
 
 // Axis-aligned bounds of the positions; the mesh must not be empty.

@@ -2,6 +2,7 @@
 
 #include "scene/color.h"
 
+#include <assimp/GltfMaterial.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -39,41 +41,87 @@ Eigen::Vector3f MaterialColor(const aiScene* scene, const aiMesh* mesh, bool lin
     return FileColor(diffuse.r, diffuse.g, diffuse.b, linear);
 }
 
-// The diffuse texture of a material as 8-bit BGR, or an empty image if it names none. An embedded
+// 8-bit BGRA of an image as imread gives it (grey, grey and alpha, BGR or BGRA; 8 or 16 bits).
+cv::Mat ToBgra(cv::Mat image) {
+    if (image.depth() == CV_16U) image.convertTo(image, CV_8U, 1.0 / 257);
+    std::vector<cv::Mat> c;
+    cv::split(image, c);
+    const cv::Mat opaque(image.size(), CV_8U, cv::Scalar(255));
+    cv::Mat bgra;
+    if (c.size() <= 2) cv::merge(std::vector<cv::Mat>{c[0], c[0], c[0], c.size() == 2 ? c[1] : opaque}, bgra);
+    else cv::merge(std::vector<cv::Mat>{c[0], c[1], c[2], c.size() == 4 ? c[3] : opaque}, bgra);
+    return bgra;
+}
+
+// A material's texture of `type` as 8-bit BGRA, or an empty image if it names none. An embedded
 // texture ("*0" in glTF/GLB, FBX) comes from the scene, any other path from beside the mesh file.
-cv::Mat DiffuseTexture(const aiScene* scene, const aiMaterial* material, const std::filesystem::path& mesh_path,
-                       const std::string& where) {
+cv::Mat MaterialTexture(const aiScene* scene, const aiMaterial* material, aiTextureType type, const std::filesystem::path& mesh_path,
+                        const std::string& where) {
     aiString name;
-    if (material->GetTexture(aiTextureType_DIFFUSE, 0, &name) != AI_SUCCESS) return {};
+    if (material->GetTexture(type, 0, &name) != AI_SUCCESS) return {};
     cv::Mat image;
     if (const aiTexture* t = scene->GetEmbeddedTexture(name.C_Str())) {
         if (t->mHeight == 0) {  // compressed (PNG, JPEG): mWidth is the byte count
-            image = cv::imdecode(cv::Mat(1, static_cast<int>(t->mWidth), CV_8UC1, t->pcData), cv::IMREAD_COLOR);
+            image = cv::imdecode(cv::Mat(1, static_cast<int>(t->mWidth), CV_8UC1, t->pcData), cv::IMREAD_UNCHANGED);
         } else {  // raw aiTexel rows: b, g, r, a
-            const cv::Mat bgra(static_cast<int>(t->mHeight), static_cast<int>(t->mWidth), CV_8UC4, t->pcData);
-            image.create(bgra.size(), CV_8UC3);
-            const int from_to[] = {0, 0, 1, 1, 2, 2};
-            cv::mixChannels(&bgra, 1, &image, 1, from_to, 3);
+            image = cv::Mat(static_cast<int>(t->mHeight), static_cast<int>(t->mWidth), CV_8UC4, t->pcData).clone();
         }
     } else {
         std::string relative = name.C_Str();
         std::replace(relative.begin(), relative.end(), '\\', '/');  // Windows exporters write backslashes
         const std::filesystem::path file = mesh_path.parent_path() / relative;
-        if (std::filesystem::is_regular_file(file)) image = cv::imread(file.string(), cv::IMREAD_COLOR);
+        if (std::filesystem::is_regular_file(file)) image = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
     }
     if (image.empty()) {
         ThrowBadInput(where + ": its texture '" + name.C_Str() + "' cannot be read; put the image beside the mesh (paths are relative to it) or remove it from the material");
     }
-    return image;
+    return ToBgra(image);
 }
 
-// Nearest texel at (u, v), repeating outside [0, 1]; assimp puts v = 0 at the image's bottom row.
-Eigen::Vector3f SampleTexture(const cv::Mat& bgr, float u, float v) {
-    const auto wrap = [](float t, int n) {
-        const int i = static_cast<int>(std::floor((t - std::floor(t)) * n));
-        return std::clamp(i, 0, n - 1);
-    };
-    const cv::Vec3b c = bgr.at<cv::Vec3b>(wrap(1.0f - v, bgr.rows), wrap(u, bgr.cols));
+// The diffuse texture of a material with its coverage as alpha: the diffuse map's own alpha, or
+// an opacity map's (MTL map_d) where the material has one: its alpha if it has any, else its grey.
+cv::Mat DiffuseTexture(const aiScene* scene, const aiMaterial* material, const std::filesystem::path& mesh_path, const std::string& where) {
+    cv::Mat bgra = MaterialTexture(scene, material, aiTextureType_DIFFUSE, mesh_path, where);
+    if (bgra.empty()) return bgra;
+    const cv::Mat opacity = MaterialTexture(scene, material, aiTextureType_OPACITY, mesh_path, where);
+    if (!opacity.empty()) {
+        if (opacity.size() != bgra.size()) {
+            ThrowBadInput(where + ": its opacity map is " + std::to_string(opacity.cols) + "x" + std::to_string(opacity.rows) + " but its diffuse texture " +
+                          std::to_string(bgra.cols) + "x" + std::to_string(bgra.rows) + "; give both the same size");
+        }
+        cv::Mat alpha;
+        cv::extractChannel(opacity, alpha, 3);
+        double lowest = 0;
+        cv::minMaxLoc(alpha, &lowest);
+        if (lowest == 255) cv::extractChannel(opacity, alpha, 0);
+        cv::insertChannel(alpha, bgra, 3);
+    }
+    return bgra;
+}
+
+// Whether a texture has holes under Texture::Covers (alpha < 128 somewhere).
+bool HasHoles(const cv::Mat& bgra) {
+    cv::Mat alpha;
+    cv::extractChannel(bgra, alpha, 3);
+    return cv::countNonZero(alpha < 128) > 0;
+}
+
+std::shared_ptr<const Texture> ToTexture(const cv::Mat& bgra) {
+    auto t = std::make_shared<Texture>();
+    t->width = bgra.cols;
+    t->height = bgra.rows;
+    t->rgba.resize(4 * bgra.total());
+    cv::Mat rgba(bgra.rows, bgra.cols, CV_8UC4, t->rgba.data());
+    const int from_to[] = {0, 2, 1, 1, 2, 0, 3, 3};
+    cv::mixChannels(&bgra, 1, &rgba, 1, from_to, 4);
+    return t;
+}
+
+// Nearest texel at (u, v) as Texture::Texel picks it, in linear RGB.
+Eigen::Vector3f SampleTexture(const cv::Mat& bgra, float u, float v) {
+    const Texture shape{bgra.cols, bgra.rows, {}};
+    const int texel = static_cast<int>(shape.Texel(u, v) / 4);
+    const cv::Vec4b c = bgra.at<cv::Vec4b>(texel / bgra.cols, texel % bgra.cols);
     return Linear(c[2] / 255.0f, c[1] / 255.0f, c[0] / 255.0f);
 }
 
@@ -300,14 +348,38 @@ MeshFile LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
     std::map<unsigned, cv::Mat> textures;  // by material index
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
         const aiMesh* in = scene->mMeshes[m];
+        if ((in->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) && in->HasTextureCoords(0) && in->mMaterialIndex < scene->mNumMaterials &&
+            !textures.contains(in->mMaterialIndex)) {
+            textures[in->mMaterialIndex] = DiffuseTexture(scene, scene->mMaterials[in->mMaterialIndex], path, where);
+        }
+    }
+    // A texture with holes is kept on the mesh (Mesh::texture) when all of the file's triangles
+    // use its material, as a leaf card's do; glTF's alphaMode OPAQUE (its default) ignores alpha.
+    // Anything else is baked into the vertex colours at the vertices, opaque: a Mesh has one
+    // texture, and baking costs the renderer nothing.
+    std::shared_ptr<const Texture> alpha_texture;
+    {
+        std::optional<unsigned> only;
+        bool one = true;
+        for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+            const aiMesh* in = scene->mMeshes[m];
+            if (!(in->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+            one = one && in->HasTextureCoords(0) && (!only || *only == in->mMaterialIndex);
+            only = in->mMaterialIndex;
+        }
+        if (one && only && textures.contains(*only) && !textures[*only].empty() && HasHoles(textures[*only])) {
+            aiString mode("OPAQUE");
+            if (gltf) scene->mMaterials[*only]->Get(AI_MATKEY_GLTF_ALPHAMODE, mode);
+            if (!gltf || std::string_view(mode.C_Str()) != "OPAQUE") alpha_texture = ToTexture(textures[*only]);
+        }
+    }
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+        const aiMesh* in = scene->mMeshes[m];
         if (!(in->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
         Mesh part;
         const Eigen::Vector3f fallback = MaterialColor(scene, in, gltf);
-        const cv::Mat* texture = nullptr;
-        if (in->HasTextureCoords(0) && in->mMaterialIndex < scene->mNumMaterials) {
-            if (!textures.contains(in->mMaterialIndex)) textures[in->mMaterialIndex] = DiffuseTexture(scene, scene->mMaterials[in->mMaterialIndex], path, where);
-            if (!textures[in->mMaterialIndex].empty()) texture = &textures[in->mMaterialIndex];
-        }
+        const cv::Mat* texture = nullptr;  // to bake
+        if (!alpha_texture && textures.contains(in->mMaterialIndex) && !textures[in->mMaterialIndex].empty()) texture = &textures[in->mMaterialIndex];
         for (unsigned i = 0; i < in->mNumVertices; ++i) {
             const aiVector3D& v = in->mVertices[i];
             // The file's node transforms can still overflow finite vertices.
@@ -331,6 +403,7 @@ MeshFile LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
         }
         out.mesh.Append(part);
     }
+    out.mesh.texture = alpha_texture;
     if (out.mesh.triangles.empty()) ThrowBadInput(where + ": has no triangles; export the surface, not just points or lines");
     double area = 0;
     for (const Eigen::Vector3i& t : out.mesh.triangles) {

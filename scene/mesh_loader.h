@@ -5,7 +5,10 @@
 // result is Z-up (Z_UP files keep their numbers, Y_UP files turn +Y into +Z). Other formats carry
 // no unit berrysynth trusts (FBX is usually centimetres): the spec's `scale` converts them.
 // A diffuse texture (OBJ map_Kd, glTF baseColorTexture, embedded or next to the file) is sampled
-// at each vertex's UV into the vertex colour, since the renderer shades per-vertex colours.
+// at each vertex's UV into the vertex colour, since the renderer shades per-vertex colours;
+// except a texture with transparent texels (alpha < 128: its own alpha, or an MTL map_d's, or a
+// glTF texture whose material's alphaMode is MASK or BLEND) that all of the file's triangles use:
+// that becomes Mesh::texture, colour and coverage per pixel in both render passes (a leaf card).
 #pragma once
 
 #include <Eigen/Core>
@@ -27,7 +30,7 @@ struct MeshFile {
 
 // Throws Error naming `named_at` (where the spec names the file) and the file itself when the
 // file is unreadable, has no triangles, has non-finite vertices or only degenerate triangles, names
-// a texture that cannot be read, or has one stem/tip node without the other or either twice.
+// a texture that cannot be read (or an opacity map of another size than its diffuse map), or has one stem/tip node without the other or either twice.
 MeshFile LoadMesh(const std::filesystem::path& path, const FileLoc& named_at);
 
 }  // namespace berrysynth::scene

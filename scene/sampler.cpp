@@ -120,6 +120,7 @@ PlantParams SamplePlant(const FoliageSpec& f, Rng& rng) {
     p.leaf.leaflet_length_m = static_cast<float>(f.leaflet_length_m.Sample(rng));
     p.lod = static_cast<float>(f.lod.Sample(rng));
     p.truss_count = 10;
+    p.leaves = f.leaf_cards ? LeafForm::kCards : LeafForm::kGeometry;
     p.seed = rng.NextU64();
     return p;
 }

@@ -12,6 +12,7 @@ function(berrysynth_layer_tests layer label)
 endfunction()
 
 berrysynth_layer_tests(scene unit berrysynth_scene)
+target_link_libraries(scene_tests PRIVATE opencv_imgcodecs)  # the loader tests write textures
 berrysynth_layer_tests(renderer render berrysynth_renderer)
 target_sources(renderer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/renderer/test_scenes.cpp)
 target_link_libraries(renderer_tests PRIVATE opencv_imgcodecs opencv_imgproc)  # the backdrop and picture tests write PNGs

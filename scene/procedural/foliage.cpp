@@ -3,7 +3,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -405,6 +407,171 @@ struct BladeFrame {
     Eigen::Vector3f up;
 };
 
+// A point `flat` of a blade (x along the midrib, y across) raised by `lift_m` along its normal,
+// folded by `fold` about the midrib and drooped: the midrib bends on a circle of `curvature`
+// (1/m), the blade keeps its offsets normal to it. On the midrib the lift follows the crease's
+// bisector.
+Eigen::Vector3f FoldAndDroop(const BladeFrame& frame, const Eigen::Vector2f& flat, bool positive,
+                             bool on_midrib, float lift_m, float fold, float curvature) {
+    const float a = std::abs(flat.y());
+    const float side = positive ? 1.0f : -1.0f;
+    const float fold_here = on_midrib ? 0.0f : fold;
+    const float y = side * (a * std::cos(fold) - lift_m * std::sin(fold_here));
+    const float z = a * std::sin(fold) + lift_m * std::cos(fold_here);
+    float bx = flat.x();
+    float bz = z;
+    if (curvature > 1e-6f) {
+        const float theta = curvature * flat.x();
+        bx = std::sin(theta) / curvature + z * std::sin(theta);
+        bz = -(1.0f - std::cos(theta)) / curvature + z * std::cos(theta);
+    }
+    return frame.origin + bx * frame.dir + y * frame.left + bz * frame.up;
+}
+
+// The flat outline of a blade (LeafletOutline's contract).
+std::vector<Eigen::Vector2f> Outline(const std::vector<Column>& columns) {
+    std::vector<Eigen::Vector2f> outline;
+    outline.emplace_back(0.0f, 0.0f);
+    for (size_t i = 1; i + 1 < columns.size(); ++i) outline.push_back(columns[i].Margin(false));
+    outline.emplace_back(columns.back().x_m, 0.0f);
+    for (size_t i = columns.size() - 2; i >= 1; --i) outline.push_back(columns[i].Margin(true));
+    return outline;
+}
+
+// The texture of a card plant: square tiles of kCardTile texels, tile 0 opaque white (the
+// stalks' uvs point at its centre), then one per leaflet: its outline opaque white on
+// transparent, kCardPad texels clear of the tile's edge so that no card samples its neighbour.
+// 96 texels over a 65 mm leaflet are ~0.7 mm, some 7 across a tooth.
+constexpr int kCardTile = 96;
+constexpr int kCardPad = 2;
+
+class CardAtlas {
+  public:
+    explicit CardAtlas(int tiles)
+        : per_row_(static_cast<int>(std::ceil(std::sqrt(static_cast<float>(tiles))))),
+          texture_(std::make_shared<Texture>()) {
+        texture_->width = per_row_ * kCardTile;
+        texture_->height = ((tiles + per_row_ - 1) / per_row_) * kCardTile;
+        texture_->rgba.assign(4 * static_cast<size_t>(texture_->width) * texture_->height, 0);
+        for (int r = 0; r < kCardTile; ++r) {
+            std::fill_n(&texture_->rgba[4 * static_cast<size_t>(r) * texture_->width],
+                        4 * kCardTile, uint8_t{255});
+        }
+    }
+
+    Eigen::Vector2f OpaqueUv() const { return Uv(0.5f * kCardTile, 0.5f * kCardTile); }
+
+    // A card's rectangle in flat blade coordinates and the map from them to its tile's uvs.
+    struct Card {
+        Eigen::Vector2f min, max;
+        Eigen::Vector2f origin;  // the tile's top-left texel corner
+        const CardAtlas* atlas;
+        // Texel coordinates (continuous, y down) of a flat point.
+        Eigen::Vector2f Texels(const Eigen::Vector2f& flat) const {
+            const float inner = kCardTile - 2 * kCardPad;
+            return origin + Eigen::Vector2f(kCardPad + (flat.x() - min.x()) / (max.x() - min.x()) * inner,
+                                            kCardPad + (max.y() - flat.y()) / (max.y() - min.y()) * inner);
+        }
+        Eigen::Vector2f Uv(const Eigen::Vector2f& flat) const {
+            const Eigen::Vector2f t = Texels(flat);
+            return atlas->Uv(t.x(), t.y());
+        }
+    };
+
+    // Draws `outline` into the next tile by scanlines (even-odd crossings at texel centres).
+    Card Add(const std::vector<Eigen::Vector2f>& outline) {
+        BERRYSYNTH_CHECK(next_ < per_row_ * (texture_->height / kCardTile));
+        Card card{outline[0], outline[0], {}, this};
+        for (const Eigen::Vector2f& q : outline) {
+            card.min = card.min.cwiseMin(q);
+            card.max = card.max.cwiseMax(q);
+        }
+        card.origin = Eigen::Vector2f((next_ % per_row_) * kCardTile, (next_ / per_row_) * kCardTile);
+        ++next_;
+        const float inner = kCardTile - 2 * kCardPad;
+        const Eigen::Vector2f size = card.max - card.min;
+        std::vector<float> crossings;
+        for (int r = kCardPad; r < kCardTile - kCardPad; ++r) {
+            const float y = card.max.y() - (r + 0.5f - kCardPad) / inner * size.y();
+            crossings.clear();
+            for (size_t i = 0; i < outline.size(); ++i) {
+                const Eigen::Vector2f& a = outline[i];
+                const Eigen::Vector2f& b = outline[(i + 1) % outline.size()];
+                if ((a.y() <= y) == (b.y() <= y)) continue;
+                crossings.push_back(a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
+            }
+            std::sort(crossings.begin(), crossings.end());
+            uint8_t* row = &texture_->rgba[4 * ((static_cast<size_t>(card.origin.y()) + r) * texture_->width +
+                                                 static_cast<size_t>(card.origin.x()))];
+            for (int c = kCardPad; c < kCardTile - kCardPad; ++c) {
+                const float x = card.min.x() + (c + 0.5f - kCardPad) / inner * size.x();
+                const size_t inside = std::upper_bound(crossings.begin(), crossings.end(), x) - crossings.begin();
+                if (inside % 2 == 1) std::fill_n(row + 4 * c, 4, uint8_t{255});
+            }
+        }
+        return card;
+    }
+
+    std::shared_ptr<const Texture> texture() const { return texture_; }
+
+  private:
+    // Texel coordinates (y down from the top row) to uv (v up from the bottom, Texture::Texel).
+    Eigen::Vector2f Uv(float x, float y) const {
+        return Eigen::Vector2f(x / texture_->width, 1.0f - y / texture_->height);
+    }
+
+    int per_row_;
+    int next_ = 1;
+    std::shared_ptr<Texture> texture_;
+};
+
+// Appends the front face then the back face of one leaflet as a card of `atlas`: a grid of 4
+// quads along the midrib and 2 across (the fold's crease between them), folded and drooped as
+// the geometry blade is, without its cupping and veins.
+void AppendLeafletCard(const std::vector<Column>& columns, const LeafParams& p,
+                       const BladeFrame& frame, const LeafColours& colours, bool lateral, Rng& rng,
+                       CardAtlas& atlas, Mesh& out) {
+    constexpr int kAlong = 4;
+    const CardAtlas::Card card = atlas.Add(Outline(columns));
+    const float fold = p.midrib_fold_deg * kDegToRad;
+    const float curvature = p.droop_rad / columns.back().x_m;
+    const float across[3] = {card.min.y(), 0.0f, card.max.y()};
+    const float shade = lateral ? rng.Uniform(0.96f, 1.04f) : 1.0f;
+    Mesh front;
+    for (int i = 0; i <= kAlong; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            const Eigen::Vector2f flat(card.min.x() + (card.max.x() - card.min.x()) * i / kAlong, across[j]);
+            front.positions.push_back(FoldAndDroop(frame, flat, j == 2, j == 1, 0.0f, fold, curvature));
+            front.uvs.push_back(card.Uv(flat));
+        }
+    }
+    for (int i = 0; i < kAlong; ++i) {
+        for (int j = 0; j < 2; ++j) {
+            const int a = 3 * i + j, b = 3 * (i + 1) + j;
+            front.triangles.emplace_back(a, b, b + 1);
+            front.triangles.emplace_back(a, b + 1, a + 1);
+        }
+    }
+    ComputeVertexNormals(front);
+    Mesh blade;
+    for (int face = 0; face < 2; ++face) {
+        const float sign = face == 0 ? 1.0f : -1.0f;
+        const Eigen::Vector3f colour = ((face == 0 ? colours.upper : colours.lower) * shade).cwiseMin(1.0f);
+        const int offset = static_cast<int>(blade.positions.size());
+        for (size_t v = 0; v < front.positions.size(); ++v) {
+            blade.positions.push_back(front.positions[v] + 0.5f * sign * kBladeThickness_m * front.normals[v]);
+            blade.normals.push_back(sign * front.normals[v]);
+            blade.colors.push_back(colour);
+            blade.uvs.push_back(front.uvs[v]);
+        }
+        for (const Eigen::Vector3i& t : front.triangles) {
+            const Eigen::Vector3i o = Eigen::Vector3i::Constant(offset);
+            blade.triangles.push_back(face == 0 ? Eigen::Vector3i(t + o) : Eigen::Vector3i(t[0], t[2], t[1]) + o);
+        }
+    }
+    out.Append(blade);
+}
+
 // Appends the front face then the back face of one leaflet blade.
 void AppendLeaflet(const std::vector<Column>& columns, const LeafParams& p, const LeafShape& shape,
                    const BladeFrame& frame, const LeafColours& colours, bool lateral, Rng& rng,
@@ -425,7 +592,6 @@ void AppendLeaflet(const std::vector<Column>& columns, const LeafParams& p, cons
     const auto place = [&](const Column& c, float t, float offset_m) -> Eigen::Vector3f {
         const Eigen::Vector2f flat = c.Point(t);
         const float a = std::abs(flat.y());
-        const float side = t < 0 ? -1.0f : 1.0f;
         // Veins run obliquely from the midrib to each tooth tip and sit in grooves on the upper
         // side.
         const float vein_phase = c.u - (1.0f - kToothDrop) + (1.0f - std::abs(t));
@@ -437,19 +603,7 @@ void AppendLeaflet(const std::vector<Column>& columns, const LeafParams& p, cons
         const float lift =
             shape.cup * a * a / half_width_m -
             p.vein_depth_m * vein_weight * (0.5f + 0.5f * std::cos(2.0f * kPi * vein_phase));
-        // On the midrib the offset follows the crease's bisector.
-        const float fold_here = t == 0.0f ? 0.0f : fold;
-        const float y = side * (a * std::cos(fold) - (lift + offset_m) * std::sin(fold_here));
-        const float z = a * std::sin(fold) + (lift + offset_m) * std::cos(fold_here);
-        // Droop: the midrib bends on a circle, the blade keeps its offsets normal to it.
-        float bx = flat.x();
-        float bz = z;
-        if (curvature > 1e-6f) {
-            const float theta = curvature * flat.x();
-            bx = std::sin(theta) / curvature + z * std::sin(theta);
-            bz = -(1.0f - std::cos(theta)) / curvature + z * std::cos(theta);
-        }
-        return frame.origin + bx * frame.dir + y * frame.left + bz * frame.up;
+        return FoldAndDroop(frame, flat, t >= 0, t == 0.0f, lift + offset_m, fold, curvature);
     };
     Mesh front;
     std::vector<Eigen::Vector2f> flat_points;  // before fold, cup and droop: decides the diagonals
@@ -595,7 +749,8 @@ struct BuiltLeaf {
     Eigen::Vector3f petiole_tip;
 };
 
-BuiltLeaf BuildLeaf(const LeafParams& p) {
+// With an atlas the blades are its cards (LeafForm::kCards) and the stalks map to its opaque tile.
+BuiltLeaf BuildLeaf(const LeafParams& p, CardAtlas* atlas) {
     Rng rng(StreamSeed(p.seed, 1));
     const LeafShape shape = DrawShape(rng);
     const LeafColours colours = DrawColours(p.color_variation, rng);
@@ -638,8 +793,12 @@ BuiltLeaf BuildLeaf(const LeafParams& p) {
         const float reddish = std::clamp(1.0f - t / 0.15f, 0.0f, 1.0f);
         tube_colours.push_back(reddish * colours.stalk_base + (1.0f - reddish) * colours.stalk);
     }
+    const auto opaque_stalk = [&](size_t from) {
+        if (atlas) std::fill(mesh.uvs.begin() + from, mesh.uvs.end(), atlas->OpaqueUv());
+    };
     AppendTube(centres, tangents, radii, tube_colours, Eigen::Vector3f::UnitY(),
                sampling.tube_sides, mesh);
+    opaque_stalk(0);
     const Eigen::Vector3f tip = centres.back();
 
     // Young upright leaves hold their blades tilted up, old spreading ones tilt them down.
@@ -679,15 +838,21 @@ BuiltLeaf BuildLeaf(const LeafParams& p) {
 
         // The petiolule runs a little into the blade so that no gap shows at its base.
         const Eigen::Vector3f stalk_end = frame.origin + 0.5f * petiolule * frame.dir;
+        const size_t stalk_start = mesh.positions.size();
         AppendTube({tip, stalk_end}, {frame.dir, frame.dir}, {stalk_radius, 0.8f * stalk_radius},
                    {colours.stalk, colours.stalk}, frame.up, sampling.stalk_sides, mesh);
+        opaque_stalk(stalk_start);
 
         // The +y lateral has its outer half on +y, the -y lateral on -y.
         const std::vector<Column> columns =
             leaflet == 0   ? LeafletColumns(p, shape, p.leaflet_length_m, 1.0f, 1.0f)
             : leaflet == 1 ? LeafletColumns(p, shape, lateral_length_m, inner, outer)
                            : LeafletColumns(p, shape, lateral_length_m, outer, inner);
-        AppendLeaflet(columns, p, shape, frame, colours, leaflet != 0, rng, mesh);
+        if (atlas) {
+            AppendLeafletCard(columns, p, frame, colours, leaflet != 0, rng, *atlas, mesh);
+        } else {
+            AppendLeaflet(columns, p, shape, frame, colours, leaflet != 0, rng, mesh);
+        }
     }
     mesh.material.roughness = 0.5f;
     mesh.material.specular = 0.05f;
@@ -713,17 +878,12 @@ std::vector<Eigen::Vector2f> LeafletOutline(const LeafParams& params, bool later
                                  params.leaflet_length_m * params.lateral_length_ratio,
                                  1.0f - params.lateral_asymmetry, 1.0f + params.lateral_asymmetry)
                 : LeafletColumns(params, DrawShape(rng), params.leaflet_length_m, 1.0f, 1.0f);
-    std::vector<Eigen::Vector2f> outline;
-    outline.emplace_back(0.0f, 0.0f);
-    for (size_t i = 1; i + 1 < columns.size(); ++i) outline.push_back(columns[i].Margin(false));
-    outline.emplace_back(columns.back().x_m, 0.0f);
-    for (size_t i = columns.size() - 2; i >= 1; --i) outline.push_back(columns[i].Margin(true));
-    return outline;
+    return Outline(columns);
 }
 
 Mesh GenerateLeaf(const LeafParams& params) {
     ValidateLeaf(params);
-    Mesh mesh = BuildLeaf(params).mesh;
+    Mesh mesh = BuildLeaf(params, nullptr).mesh;
     BERRYSYNTH_CHECK(mesh.normals.size() == mesh.positions.size() &&
                      mesh.colors.size() == mesh.positions.size());
     return mesh;
@@ -734,6 +894,8 @@ Plant GeneratePlant(const PlantParams& params) {
     constexpr float kGoldenAngle_rad = 2.39996323f;
 
     Plant plant;
+    std::optional<CardAtlas> atlas;
+    if (params.leaves == LeafForm::kCards) atlas.emplace(3 * params.leaf_count + 1);
     std::vector<float> tip_heights_m;
     for (int k = 0; k < params.leaf_count; ++k) {
         const float age =
@@ -769,7 +931,7 @@ Plant GeneratePlant(const PlantParams& params) {
         leaf.lod = params.lod;
         leaf.seed = rng.Next();
 
-        BuiltLeaf built = BuildLeaf(leaf);
+        BuiltLeaf built = BuildLeaf(leaf, atlas ? &*atlas : nullptr);
         const float azimuth = k * kGoldenAngle_rad + rng.Uniform(-0.15f, 0.15f);
         const float roll = rng.Uniform(-0.1f, 0.1f);
         const float base_radius_m = params.crown_radius_m * (1.0f - 0.5f * age);
@@ -791,6 +953,8 @@ Plant GeneratePlant(const PlantParams& params) {
             plant.leaves.Append(built.mesh);
         }
     }
+
+    if (atlas) plant.leaves.texture = atlas->texture();
 
     // Trusses arch out from the crown and hold their fruit under the blades.
     std::nth_element(tip_heights_m.begin(), tip_heights_m.begin() + tip_heights_m.size() / 2,

@@ -1,10 +1,11 @@
 // Procedural strawberry foliage: trifoliate leaves and whole leaf rosettes with truss points.
 //
 // Shapes follow shared/reference/strawberry.md §1.7 and §2.5. Lengths are metres, angles carry
-// their unit in the name, colours are linear RGB. Leaves are geometry, not alpha cards: each
-// leaflet blade is emitted twice, a front (upper, darker) face and a back (lower, paler) face 0.25
-// mm apart with opposite normals and windings, so ray casting and rasterisation see a surface from
-// either side, with or without back-face culling, and never z-fight.
+// their unit in the name, colours are linear RGB. Each leaflet blade is emitted twice, a front
+// (upper, darker) face and a back (lower, paler) face 0.25 mm apart with opposite normals and
+// windings, so ray casting and rasterisation see a surface from either side, with or without
+// back-face culling, and never z-fight. A plant's blades are either geometry (the serrated outline
+// in triangles) or alpha-textured cards (PlantParams::leaves).
 //
 // Every generator is a pure function of its parameters: the same seed gives the same mesh, bit for
 // bit, on every standard library (no std:: distributions, no global RNG).
@@ -68,6 +69,12 @@ Mesh GenerateLeaf(const LeafParams& params);
 // leaflet on the +y side of the leaf.
 std::vector<Eigen::Vector2f> LeafletOutline(const LeafParams& params, bool lateral);
 
+// How a plant's leaflet blades are built. kGeometry: the outline in triangles (cupped, veined).
+// kCards: a coarse folded and drooping card per leaflet (16 triangles a face) whose texture's
+// alpha is the serrated outline; the mesh's texture (Mesh::texture) is an atlas of one tile per
+// leaflet, plus an opaque white tile the stalks map to.
+enum class LeafForm { kGeometry, kCards };
+
 // A rosette of leaves around a crown at the origin, z up, ground at z = 0. Leaf k = 0 is the
 // oldest: outermost, lowest, longest petiole; the last is the youngest: innermost, steepest,
 // shortest and smallest. Azimuths follow the golden angle with jitter.
@@ -84,6 +91,7 @@ struct PlantParams {
     float leaf_variation = 0.5f;  // 0: all blades like `leaf`; 1: ± a quarter of each range [0, 1]
     int truss_count = 5;          // truss points to return [0, 16]
     float lod = 1.0f;  // as LeafParams::lod; 20 leaves at lod 1 ≈ 55–60k triangles [0, 1]
+    LeafForm leaves = LeafForm::kGeometry;
     uint64_t seed = 1;
 };
 

@@ -154,6 +154,7 @@ struct FoliageSpec {
     Scalar leaflet_length_m = Scalar::Constant(0.065);
     Scalar lod = Scalar::Constant(0.5);
     int variants = 8;  // plants drawn once per run; each plant of a frame takes one (0: all unique)
+    bool leaf_cards = false;  // `leaves: cards`: alpha-textured cards (scene::LeafForm::kCards)
     FileLoc loc;
 };
 

@@ -488,7 +488,7 @@ ProceduralBerrySpec ReadProcedural(const Reader& r, const YAML::Node& node) {
 }
 
 FoliageSpec ReadFoliage(const Reader& r, const YAML::Node& node) {
-    r.ExpectMap(node, "foliage[]", {"count", "position", "yaw_deg", "leaf_count", "leaflet_length_m", "lod", "variants"});
+    r.ExpectMap(node, "foliage[]", {"count", "position", "yaw_deg", "leaf_count", "leaflet_length_m", "lod", "variants", "leaves"});
     FoliageSpec f;
     f.loc = r.Loc(node);
     if (node["count"]) f.count = r.Distribution(node["count"], "foliage[].count", 0, kMaxPlantsPerFrame);
@@ -498,6 +498,11 @@ FoliageSpec ReadFoliage(const Reader& r, const YAML::Node& node) {
     if (node["leaflet_length_m"]) f.leaflet_length_m = r.Distribution(node["leaflet_length_m"], "foliage[].leaflet_length_m", 0.04, 0.09);
     if (node["lod"]) f.lod = r.Distribution(node["lod"], "foliage[].lod", 0, 1);
     if (node["variants"]) f.variants = static_cast<int>(r.Integer(node["variants"], "foliage[].variants", 0, kMaxVariants));
+    if (const YAML::Node leaves = node["leaves"]) {
+        const std::string v = r.String(leaves, "foliage[].leaves");
+        if (v != "geometry" && v != "cards") r.Fail(leaves, "foliage[].leaves must be geometry or cards");
+        f.leaf_cards = v == "cards";
+    }
     return f;
 }
 

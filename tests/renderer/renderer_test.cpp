@@ -165,6 +165,49 @@ TEST(RendererTest, LightsCastShadowsWhereTheGeometrySays) {
     }
 }
 
+// A square of 2 * half_size_m facing the camera like Wall(), its uvs over the whole of a 16x16
+// texture whose left half (u < 0.5, the image's left) is transparent; null `texture` for none.
+std::shared_ptr<const scene::Asset> HalfCard(double half_size_m, uint32_t id, bool texture) {
+    scene::Asset a = *Wall(half_size_m, id);
+    a.mesh.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    a.mesh.colors.assign(4, Eigen::Vector3f(0.1f, 0.5f, 0.1f));
+    if (texture) {
+        auto t = std::make_shared<scene::Texture>();
+        t->width = t->height = 16;
+        t->rgba.assign(4 * 16 * 16, 255);
+        for (int y = 0; y < 16; ++y) {
+            for (int x = 0; x < 8; ++x) t->rgba[4 * (16 * y + x) + 3] = 0;
+        }
+        a.mesh.texture = t;
+    }
+    return std::make_shared<const scene::Asset>(std::move(a));
+}
+
+// A half-transparent card at 0.4 m in front of a wall at 0.6 m: the rays through its clear half
+// go on to the wall (id and depth), through the other half stop at the card; the same card
+// without its texture is hit all over, so the alpha filter is what makes the hole. As a fruit,
+// its unoccluded silhouette (the occlusion rays' filter) is the covered half: 75 x 150 px.
+TEST(RendererTest, AlphaCardIsHitOnlyWhereItsTextureCovers) {
+    Renderer renderer(2);
+    for (const bool textured : {true, false}) {
+        scene::FrameDescription frame = AxisFrame();
+        frame.instances.push_back(At(HalfCard(0.1, textured ? 11 : 12, textured), {0, 0, 0.4}, 1));
+        scene::Instance wall = At(Wall(0.5, 13), {0, 0, 0.6}, 2);
+        wall.category = scene::Category::kGround;
+        frame.instances.push_back(wall);
+        const RenderedFrame out = renderer.Render(frame);
+        const int left = 160 - 40, right = 160 + 40, y = 120;
+        EXPECT_EQ(out.instance_ids.at<uint16_t>(y, right), 1);
+        EXPECT_NEAR(out.depth_m.at<float>(y, right), 0.4, 1e-4);
+        EXPECT_EQ(out.instance_ids.at<uint16_t>(y, left), textured ? 2 : 1) << (textured ? "through the hole" : "no texture, no hole");
+        EXPECT_NEAR(out.depth_m.at<float>(y, left), textured ? 0.6 : 0.4, 1e-4);
+        const int card_pixels = cv::countNonZero(out.instance_ids == 1);
+        EXPECT_NEAR(card_pixels, textured ? 75 * 150 : 150 * 150, 400);
+        ASSERT_EQ(out.silhouettes.size(), 1u);
+        EXPECT_NEAR(out.silhouettes[0].pixel_count, textured ? 75 * 150 : 150 * 150, 400);
+    }
+}
+
 // A 2:1 picture, red on its left half and blue on its right, behind a 4:3 frame: scaled to
 // cover (by the height), centre-cut, so the colours meet at the middle column; the ball stays
 // in front, instance ids and depth stay 0 behind; an undecodable file is bad input at the spec.

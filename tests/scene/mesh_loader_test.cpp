@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -82,6 +85,51 @@ TEST(MeshLoaderTest, ObjWithMtlTakesItsColoursFromTheTexture) {
         ExpectNear(f.mesh.colors[i], texel.cwiseProduct(Eigen::Vector3f(1, 1, half)));
     }
     EXPECT_FALSE(f.stem.has_value());
+}
+
+// A quad over a whole 4x2 RGBA PNG (written here) whose left half is transparent: a leaf card.
+// The texture stays on the mesh, rows and channels as in the image, and is not baked: the
+// vertex colours are the MTL's Kd. An alpha that never drops below 128 has no holes and is
+// baked as an opaque texture is; an MTL map_d gives the coverage of an opaque map_Kd.
+TEST(MeshLoaderTest, ObjWithAnRgbaTextureWithHolesKeepsItAsCoverage) {
+    const fs::path dir = testing::ScratchDir();
+    cv::Mat bgra(2, 4, CV_8UC4, cv::Scalar(0, 0, 0, 0));
+    bgra(cv::Rect(2, 0, 2, 2)).setTo(cv::Scalar(30, 20, 200, 255));  // BGRA: red, opaque
+    bgra.at<cv::Vec4b>(0, 3) = cv::Vec4b(200, 20, 30, 255);           // top right: blue
+    ASSERT_TRUE(cv::imwrite((dir / "card.png").string(), bgra));
+    const std::string quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl leaf\nf 1/1 2/2 3/3 4/4\n";
+    testing::Spit(dir / "card.mtl", "newmtl leaf\nKd 1 0.5 1\nmap_Kd card.png\n");
+    testing::Spit(dir / "card.obj", "mtllib card.mtl\n" + quad);
+    const Mesh mesh = LoadMesh(dir / "card.obj", kAt).mesh;
+    ASSERT_NE(mesh.texture, nullptr);
+    EXPECT_EQ(mesh.texture->width, 4);
+    EXPECT_EQ(mesh.texture->height, 2);
+    EXPECT_FALSE(mesh.texture->Covers(0.2f, 0.3f));
+    EXPECT_FALSE(mesh.texture->Covers(0.45f, 0.9f));
+    EXPECT_TRUE(mesh.texture->Covers(0.55f, 0.3f));
+    EXPECT_TRUE(mesh.texture->Covers(1.7f, 0.9f));  // repeats outside [0, 1]
+    EXPECT_FALSE(mesh.texture->Covers(-0.8f, 0.9f));
+    const uint8_t* top_right = &mesh.texture->rgba[mesh.texture->Texel(0.9f, 0.9f)];
+    EXPECT_EQ(std::vector<int>(top_right, top_right + 4), (std::vector<int>{30, 20, 200, 255}));
+    const uint8_t* bottom_right = &mesh.texture->rgba[mesh.texture->Texel(0.9f, 0.1f)];
+    EXPECT_EQ(std::vector<int>(bottom_right, bottom_right + 4), (std::vector<int>{200, 20, 30, 255}));
+    ASSERT_EQ(mesh.uvs.size(), 4u);
+    for (const Eigen::Vector3f& c : mesh.colors) ExpectNear(c, Eigen::Vector3f(1, SrgbToLinear(0.5f), 1));
+
+    bgra.setTo(cv::Scalar(30, 20, 200, 128));
+    ASSERT_TRUE(cv::imwrite((dir / "card.png").string(), bgra));
+    const Mesh baked = LoadMesh(dir / "card.obj", kAt).mesh;
+    EXPECT_EQ(baked.texture, nullptr);
+    ExpectNear(baked.colors[0], Eigen::Vector3f(SrgbToLinear(200 / 255.0f), SrgbToLinear(0.5f) * SrgbToLinear(20 / 255.0f), SrgbToLinear(30 / 255.0f)));
+
+    cv::Mat opacity(2, 4, CV_8UC1, cv::Scalar(255));
+    opacity.colRange(0, 2).setTo(0);
+    ASSERT_TRUE(cv::imwrite((dir / "card_d.png").string(), opacity));
+    testing::Spit(dir / "card.mtl", "newmtl leaf\nKd 1 0.5 1\nmap_Kd card.png\nmap_d card_d.png\n");
+    const Mesh masked = LoadMesh(dir / "card.obj", kAt).mesh;
+    ASSERT_NE(masked.texture, nullptr);
+    EXPECT_FALSE(masked.texture->Covers(0.2f, 0.5f));
+    EXPECT_TRUE(masked.texture->Covers(0.7f, 0.5f));
 }
 
 TEST(MeshLoaderTest, ObjWhoseTextureIsMissingIsAnErrorNamingTheTexture) {

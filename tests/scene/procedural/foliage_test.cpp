@@ -632,6 +632,61 @@ TEST(PlantTest, TriangleBudget) {
     }
 }
 
+// LeafForm::kCards: each leaflet face is a card (16 triangles) whose uv rectangle is a tile of
+// the plant's texture in which the leaflet's outline covers 45-85 % of the texels, the card's
+// corners transparent; stalks stay closed tubes mapped to an opaque white texel. A few
+// thousand triangles for 20 leaves; the same seed gives the same texture.
+TEST(PlantTest, CardLeavesAreCardsWhoseTextureHoldsTheOutline) {
+    PlantParams p = DefaultPlant();
+    p.leaf_count = 20;
+    p.lod = 0.5f;
+    p.leaves = LeafForm::kCards;
+    const Plant plant = GeneratePlant(p);
+    const Mesh& m = plant.leaves;
+    ASSERT_NE(m.texture, nullptr);
+    const Texture& t = *m.texture;
+    ASSERT_EQ(m.uvs.size(), m.positions.size());
+    int cards = 0, stalks = 0;
+    for (const Component& c : Components(m)) {
+        if (c.closed) {
+            ++stalks;
+            for (int v : c.vertices) {
+                const uint8_t* texel = &t.rgba[t.Texel(m.uvs[v].x(), m.uvs[v].y())];
+                EXPECT_EQ(std::vector<int>(texel, texel + 4), (std::vector<int>{255, 255, 255, 255}));
+            }
+            continue;
+        }
+        ++cards;
+        EXPECT_EQ(c.triangles.size(), 16u);
+        Eigen::Vector2f lo = m.uvs[c.vertices[0]], hi = lo;
+        for (int v : c.vertices) {
+            lo = lo.cwiseMin(m.uvs[v]);
+            hi = hi.cwiseMax(m.uvs[v]);
+        }
+        for (const Eigen::Vector2f corner : {lo, hi, Eigen::Vector2f(lo.x(), hi.y()), Eigen::Vector2f(hi.x(), lo.y())}) {
+            EXPECT_FALSE(t.Covers(corner.x(), corner.y())) << "card corner " << corner.transpose();
+        }
+        int covered = 0, texels = 0;
+        const Eigen::Vector2f step(1.0f / t.width, 1.0f / t.height);
+        for (float u = lo.x() + 0.5f * step.x(); u < hi.x(); u += step.x()) {
+            for (float v = lo.y() + 0.5f * step.y(); v < hi.y(); v += step.y()) {
+                ++texels;
+                covered += t.Covers(u, v);
+            }
+        }
+        const double fraction = static_cast<double>(covered) / texels;
+        EXPECT_GT(fraction, 0.45);
+        EXPECT_LT(fraction, 0.85);
+    }
+    EXPECT_EQ(cards, 6 * p.leaf_count) << "two faces of three leaflets per leaf";
+    EXPECT_EQ(stalks, 4 * p.leaf_count);
+    std::printf("20-leaf card plant, lod 0.5: %zu triangles, %dx%d texture\n", m.TriangleCount(), t.width, t.height);
+    EXPECT_LT(m.TriangleCount(), 8000u);
+    const Plant again = GeneratePlant(p);
+    EXPECT_EQ(again.leaves.positions, m.positions);
+    EXPECT_EQ(again.leaves.texture->rgba, t.rgba);
+}
+
 TEST(PlantTest, DeterministicForASeedAndDifferentForAnother) {
     PlantParams p = DefaultPlant();
     p.seed = 7;
