@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "scene/error.h"
+#include "scene/procedural/foliage.h"
 #include "scene/rng.h"
 #include "scene/sampler.h"
 #include "tests/test_paths.h"
@@ -93,6 +94,86 @@ TEST(RendererTest, RasterAndRayCastAgree) {
     EXPECT_GT(a.both, 20000);
     EXPECT_GE(a.depth_fraction, 0.999);
     EXPECT_GE(a.coverage_fraction, 0.999);
+}
+
+// The mask of one card leaf seen from above covers 45-80 % of what its cards cover when made
+// opaque (textures removed), as the outlines fill their tiles (PlantTest in tests/scene): the
+// instance map holds leaflets, not cards. The two passes agree on it.
+TEST(RendererTest, AlphaCardLeafMaskIsItsOutline) {
+    scene::PlantParams p = scene::DefaultPlant();
+    p.leaf_count = 1;
+    p.leaves = scene::LeafForm::kCards;
+    scene::Asset leaf;
+    leaf.id = scene::NextAssetId();
+    leaf.mesh = scene::GeneratePlant(p).leaves;
+    scene::Asset opaque_leaf = leaf;
+    opaque_leaf.id = scene::NextAssetId();
+    opaque_leaf.mesh.texture = nullptr;
+    Renderer renderer(2);
+    int pixels[2] = {0, 0};
+    for (int opaque = 0; opaque < 2; ++opaque) {
+        scene::FrameDescription frame = AxisFrame(640, 480, 600);
+        const scene::Bounds b = scene::ComputeBounds(leaf.mesh);
+        const Eigen::Vector3d centre = b.Centre().cast<double>();
+        frame.world_from_camera = scene::LookAt(centre + Eigen::Vector3d(0, 0, 0.4), centre, Eigen::Vector3d::UnitX());
+        scene::Instance inst = At(std::make_shared<const scene::Asset>(opaque ? opaque_leaf : leaf), Eigen::Vector3d::Zero(), 5);
+        inst.category = scene::Category::kLeaf;
+        frame.instances.push_back(inst);
+        const RenderedFrame out = renderer.Render(frame);
+        pixels[opaque] = cv::countNonZero(out.instance_ids == 5);
+        const Agreement a = Compare(out);
+        EXPECT_GE(a.depth_fraction, 0.999);
+        EXPECT_GE(a.coverage_fraction, 0.999);
+    }
+    const double ratio = static_cast<double>(pixels[0]) / pixels[1];
+    std::printf("one card leaf from above: %d pixels with alpha, %d opaque: %.3f\n", pixels[0], pixels[1], ratio);
+    EXPECT_GT(pixels[1], 10000);
+    EXPECT_GT(ratio, 0.45);
+    EXPECT_LT(ratio, 0.8);
+}
+
+// scenes/foliage_cards.yaml: berries hanging among plants whose leaflets are alpha-textured
+// cards. The two passes agree as on plain geometry (coverage included: the raster discards the
+// texels the ray cast's filter skips), and the leaf masks follow the leaflet outlines: with the
+// same cards made opaque (textures removed) the leaves cover at least 1.15 times the pixels
+// (leaves overlap a lot here; AlphaCardLeafMaskIsItsOutline measures one leaf).
+TEST(RendererTest, RasterAndRayCastAgreeAmongAlphaCardLeaves) {
+    const scene::SceneSpec spec = scene::LoadSceneSpec(testing::SourceDir() / "scenes" / "foliage_cards.yaml");
+    const scene::AssetLibrary assets(spec);
+    Renderer renderer(2);
+    for (int64_t i = 0; i < 2; ++i) {
+        const scene::FrameDescription frame = scene::SampleFrame(spec, assets, i);
+        const RenderedFrame out = renderer.Render(frame);
+        const Agreement a = Compare(out);
+        EXPECT_GT(a.both, 50000) << "frame " << i;
+        EXPECT_GE(a.depth_fraction, 0.999) << "frame " << i;
+        EXPECT_GE(a.coverage_fraction, 0.999) << "frame " << i;
+
+        scene::FrameDescription opaque = frame;
+        const auto pixels = [](const RenderedFrame& r, const scene::FrameDescription& f, scene::Category category) {
+            cv::Mat mask = cv::Mat::zeros(r.instance_ids.size(), CV_8U);
+            for (const scene::Instance& inst : f.instances) {
+                if (inst.category == category) mask |= r.instance_ids == inst.instance_id;
+            }
+            return cv::countNonZero(mask);
+        };
+        int cards = 0;
+        for (scene::Instance& inst : opaque.instances) {
+            if (!inst.asset->mesh.texture) continue;
+            ++cards;
+            scene::Asset a = *inst.asset;
+            a.id = scene::NextAssetId();
+            a.mesh.texture = nullptr;
+            inst.asset = std::make_shared<const scene::Asset>(std::move(a));
+        }
+        EXPECT_EQ(cards, 3) << "three card plants";
+        EXPECT_GT(pixels(out, frame, scene::Category::kFruit), 1000) << "berries in view, frame " << i;
+        const int leaf = pixels(out, frame, scene::Category::kLeaf);
+        const int opaque_leaf = pixels(renderer.Render(opaque), opaque, scene::Category::kLeaf);
+        std::printf("frame %lld: leaf pixels %d with alpha, %d as opaque cards; agreement depth %.5f coverage %.5f over %lld pixels\n",
+                    static_cast<long long>(i), leaf, opaque_leaf, a.depth_fraction, a.coverage_fraction, static_cast<long long>(a.both));
+        EXPECT_GT(opaque_leaf, 1.15 * leaf) << "frame " << i;
+    }
 }
 
 TEST(RendererTest, ColourIsLitAndBackgroundIsSky) {

@@ -256,14 +256,13 @@ void Put(std::string& buffer, std::initializer_list<T> values) {
     for (T v : values) buffer.append(reinterpret_cast<const char*>(&v), sizeof v);
 }
 
-// A GLB with a textured quad (the 2 x 2 PNG in its binary chunk) under a translated node, and
-// empty stem and tip nodes below it.
-std::string Glb() {
+// A GLB with a textured quad (the 2 x 2 PNG, or `png`, in its binary chunk) under a translated
+// node, and empty stem and tip nodes below it; `material` adds to its material's JSON.
+std::string Glb(const std::string& png = testing::Slurp(Fixture("texture_2x2.png")), const std::string& material = "") {
     std::string bin;
     Put<float>(bin, {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0});                  // 48 bytes of positions
     Put<float>(bin, {0.25f, 0.25f, 0.75f, 0.25f, 0.75f, 0.75f, 0.25f, 0.75f});  // 32 of UVs (v down)
     Put<uint16_t>(bin, {0, 1, 2, 0, 2, 3});                                // 12 of indices
-    const std::string png = testing::Slurp(Fixture("texture_2x2.png"));
     const size_t png_offset = bin.size();
     bin += png;
     while (bin.size() % 4 != 0) bin += '\0';
@@ -271,7 +270,7 @@ std::string Glb() {
 "nodes":[{"name":"berry","translation":[0,0,1],"children":[1,2,3]},{"name":"body","mesh":0},
          {"name":"stem","translation":[0.5,1,0]},{"name":"tip","translation":[0.5,0,0]}],
 "meshes":[{"primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":1},"indices":2,"material":0}]}],
-"materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}],
+"materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}})" + material + R"(}],
 "textures":[{"source":0}],"images":[{"bufferView":3,"mimeType":"image/png"}],
 "accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},
              {"bufferView":1,"componentType":5126,"count":4,"type":"VEC2"},
@@ -303,6 +302,26 @@ TEST(MeshLoaderTest, GlbWithAnEmbeddedTextureAndStemTipNodes) {
     ASSERT_TRUE(f.stem && f.tip);
     ExpectNear(*f.stem, {0.5f, 1, 1});
     ExpectNear(*f.tip, {0.5f, 0, 1});
+}
+
+// glTF's alphaMode decides whether a texture's alpha is coverage: MASK (or BLEND) keeps the
+// texture with its holes on the mesh; without it (OPAQUE, the default) it is baked, opaque.
+TEST(MeshLoaderTest, GlbAlphaModeMaskKeepsTheTextureOpaqueBakesIt) {
+    cv::Mat bgra(2, 2, CV_8UC4, cv::Scalar(40, 160, 40, 255));
+    bgra.at<cv::Vec4b>(0, 0)[3] = 0;  // top left (uv 0.25, 0.25: glTF's v runs down) clear
+    std::vector<uchar> png;
+    ASSERT_TRUE(cv::imencode(".png", bgra, png));
+    const std::string bytes(png.begin(), png.end());
+    const Mesh masked = LoadText("mask.glb", Glb(bytes, R"(,"alphaMode":"MASK")")).mesh;
+    ASSERT_NE(masked.texture, nullptr);
+    ASSERT_EQ(masked.uvs.size(), masked.positions.size());
+    int holes = 0;
+    for (const Eigen::Vector2f& uv : masked.uvs) holes += !masked.texture->Covers(uv.x(), uv.y());
+    EXPECT_EQ(holes, 1) << "the corner on the clear texel";
+    for (const Eigen::Vector3f& c : masked.colors) ExpectNear(c, Eigen::Vector3f(1, 1, 1));  // not baked
+    const Mesh opaque = LoadText("opaque.glb", Glb(bytes)).mesh;
+    EXPECT_EQ(opaque.texture, nullptr);
+    ExpectNear(opaque.colors[1], SrgbToLinear(Eigen::Vector3f(40, 160, 40) / 255.0f));
 }
 
 // Hand-written ASCII FBX 7.4 (assimp reads it): a translated, scaled model with empty (Null)
