@@ -176,6 +176,43 @@ TEST(RendererTest, RasterAndRayCastAgreeAmongAlphaCardLeaves) {
     }
 }
 
+// Frame 1 of scenes/foliage_cards.yaml when BERRYSYNTH_CAMERA_PICS names a folder
+// (tools/camera-pictures): RGB | instance map | the instance map of the same cards made opaque,
+// each 400 x 300 (ids coloured by a hash, background black), as foliage_cards_instances.png.
+TEST(RendererTest, AlphaCardLeavesPictures) {
+    const char* dir = std::getenv("BERRYSYNTH_CAMERA_PICS");
+    if (dir == nullptr) GTEST_SKIP() << "set BERRYSYNTH_CAMERA_PICS to a folder to get pictures";
+    std::filesystem::create_directories(dir);
+    const scene::SceneSpec spec = scene::LoadSceneSpec(testing::SourceDir() / "scenes" / "foliage_cards.yaml");
+    const scene::AssetLibrary assets(spec);
+    Renderer renderer(2);
+    const scene::FrameDescription frame = scene::SampleFrame(spec, assets, 1);
+    scene::FrameDescription opaque = frame;
+    for (scene::Instance& inst : opaque.instances) {
+        if (!inst.asset->mesh.texture) continue;
+        scene::Asset a = *inst.asset;
+        a.id = scene::NextAssetId();
+        a.mesh.texture = nullptr;
+        inst.asset = std::make_shared<const scene::Asset>(std::move(a));
+    }
+    const auto coloured = [](const cv::Mat& ids) {
+        cv::Mat out(ids.size(), CV_8UC3);
+        for (int y = 0; y < ids.rows; ++y) {
+            for (int x = 0; x < ids.cols; ++x) {
+                const uint32_t id = ids.at<uint16_t>(y, x), h = id * 2654435761u;
+                out.at<cv::Vec3b>(y, x) = id ? cv::Vec3b(60 + (h >> 8) % 196, 60 + (h >> 16) % 196, 60 + (h >> 24) % 196) : cv::Vec3b(0, 0, 0);
+            }
+        }
+        return out;
+    };
+    const RenderedFrame out = renderer.Render(frame);
+    std::vector<cv::Mat> panels = {out.color_bgr, coloured(out.instance_ids), coloured(renderer.Render(opaque).instance_ids)};
+    for (cv::Mat& p : panels) cv::resize(p, p, cv::Size(400, 300), 0, 0, cv::INTER_AREA);
+    cv::Mat strip;
+    cv::hconcat(panels, strip);
+    ASSERT_TRUE(cv::imwrite((std::filesystem::path(dir) / "foliage_cards_instances.png").string(), strip, {cv::IMWRITE_PNG_COMPRESSION, 9}));
+}
+
 TEST(RendererTest, ColourIsLitAndBackgroundIsSky) {
     Renderer renderer(1);
     scene::FrameDescription frame = AxisFrame();
