@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <vector>
@@ -63,6 +64,7 @@ namespace {
     X(PFNGLDRAWELEMENTSPROC, DrawElements)                                                      \
     X(PFNGLDRAWARRAYSPROC, DrawArrays)                                                          \
     X(PFNGLTEXTURESTORAGE2DPROC, TextureStorage2D)                                              \
+    X(PFNGLTEXTURESUBIMAGE2DPROC, TextureSubImage2D)                                            \
     X(PFNGLNAMEDFRAMEBUFFERTEXTUREPROC, NamedFramebufferTexture)                                \
     X(PFNGLCREATEFRAMEBUFFERSPROC, CreateFramebuffers)                                          \
     X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)                                          \
@@ -101,6 +103,28 @@ struct Gl {
 
 constexpr int kMaxLights = 8;
 
+// The geometry and shadow programs come in two variants: as written, and with BERRYSYNTH_ALPHA
+// defined for meshes with a texture (scene::Mesh::texture), whose fragments take their colour from
+// it and are discarded on its holes. Opaque meshes keep the first: a shader that may discard
+// loses llvmpipe's early depth test.
+constexpr GLuint kAlbedoUnit = 4;  // the texture unit of a mesh's texture
+
+// scene::Texture::Texel and Covers in GLSL, as the ray cast's alpha filter applies them: the
+// nearest texel, repeating, v = 0 the bottom row (a texture's rows are uploaded top row first,
+// as row 0); alpha < 0.5 here is alpha < 128 there. The map is SRGB8_ALPHA8: fetches give
+// linear colour.
+#define BERRYSYNTH_TEXEL_GLSL                                                                   \
+    "#ifdef BERRYSYNTH_ALPHA\n"                                                                 \
+    "in vec2 uv;\n"                                                                             \
+    "uniform sampler2D albedo_map;\n"                                                           \
+    "vec4 Texel() {\n"                                                                          \
+    "    ivec2 size = textureSize(albedo_map, 0);\n"                                            \
+    "    vec2 t = vec2(uv.x, 1.0 - uv.y);\n"                                                    \
+    "    ivec2 i = clamp(ivec2(floor((t - floor(t)) * vec2(size))), ivec2(0), size - 1);\n"     \
+    "    return texelFetch(albedo_map, i, 0);\n"                                                \
+    "}\n"                                                                                       \
+    "#endif\n"
+
 const char* kVertexShader = R"(#version 450 core
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
@@ -111,11 +135,18 @@ uniform mat4 clip_from_camera;
 out vec3 p_cam;
 out vec3 n_cam;
 out vec3 albedo;
+#ifdef BERRYSYNTH_ALPHA
+layout(location = 3) in vec2 uv_in;
+out vec2 uv;
+#endif
 void main() {
     vec4 p = camera_from_object * vec4(position, 1.0);
     p_cam = p.xyz;
     n_cam = normal_camera_from_object * normal;
     albedo = color;
+#ifdef BERRYSYNTH_ALPHA
+    uv = uv_in;
+#endif
     gl_Position = clip_from_camera * p;
 }
 )";
@@ -134,10 +165,17 @@ layout(location = 1) out vec4 out_normal;  // unit normal facing the camera, rou
 layout(location = 2) out float out_depth;
 uniform float roughness;
 uniform float specular;
+)" BERRYSYNTH_TEXEL_GLSL R"(
 void main() {
+    vec3 base = albedo;
+#ifdef BERRYSYNTH_ALPHA
+    vec4 t = Texel();
+    if (t.a < 0.5) discard;
+    base *= t.rgb;
+#endif
     vec3 n = normalize(n_cam);
     if (dot(n, p_cam) > 0.0) n = -n;  // thin surfaces (sepals, leaves) are lit from either side
-    out_albedo = vec4(albedo, specular);
+    out_albedo = vec4(base, specular);
     out_normal = vec4(n, roughness);
     out_depth = p_cam.z;
 }
@@ -236,14 +274,28 @@ void main() {
 }
 )";
 
-// The shadow pass writes depth only.
+// The shadow pass writes depth only (through the holes of textured meshes, as the camera sees).
 const char* kShadowVertexShader = R"(#version 450 core
 layout(location = 0) in vec3 position;
 uniform mat4 clip_from_object;
-void main() { gl_Position = clip_from_object * vec4(position, 1.0); }
+#ifdef BERRYSYNTH_ALPHA
+layout(location = 3) in vec2 uv_in;
+out vec2 uv;
+#endif
+void main() {
+#ifdef BERRYSYNTH_ALPHA
+    uv = uv_in;
+#endif
+    gl_Position = clip_from_object * vec4(position, 1.0);
+}
 )";
 const char* kShadowFragmentShader = R"(#version 450 core
-void main() {}
+)" BERRYSYNTH_TEXEL_GLSL R"(
+void main() {
+#ifdef BERRYSYNTH_ALPHA
+    if (Texel().a < 0.5) discard;
+#endif
+}
 )";
 
 // Sides of a light's square shadow map. The maps cover the casters' bounds only (fruit, stalks,
@@ -257,7 +309,8 @@ constexpr int kMinShadowMapPx = 512;
 
 struct GpuMesh {
     GLuint vao = 0;
-    GLuint buffers[4] = {};
+    GLuint buffers[5] = {};  // positions, normals, colours, uvs (textured meshes), triangles
+    GLuint texture = 0;      // scene::Mesh::texture, or 0
     GLsizei index_count = 0;
     scene::Material material;
     scene::Bounds bounds;  // model coordinates: fits the shadow maps to the casters
@@ -348,9 +401,9 @@ constexpr float kFarM = 200.0f;
 struct Rasterizer::Impl {
     GlContext& context;
     Gl gl;
-    GLuint geometry_program = 0;
+    GLuint geometry_program[2] = {};  // plain, BERRYSYNTH_ALPHA
     GLuint lighting_program = 0;
-    GLuint shadow_program = 0;
+    GLuint shadow_program[2] = {};
     GLuint empty_vao = 0;  // the lighting pass's triangle has no vertex data
     // The geometry pass draws into the G-buffer textures (albedo_specular, normal_roughness, z)
     // and a depth buffer; the lighting pass reads them and draws the colour.
@@ -368,8 +421,9 @@ struct Rasterizer::Impl {
 
     explicit Impl(GlContext& c)
         : context(c), gl(c), meshes([this](GpuMesh& m) {
-              gl.DeleteBuffers(4, m.buffers);
+              gl.DeleteBuffers(5, m.buffers);
               gl.DeleteVertexArrays(1, &m.vao);
+              if (m.texture) gl.DeleteTextures(1, &m.texture);
           }) {}
 
     void CheckGl(const char* what) {
@@ -377,9 +431,13 @@ struct Rasterizer::Impl {
         if (e != GL_NO_ERROR) ThrowIo(std::string("OpenGL error ") + std::to_string(e) + " in " + what);
     }
 
-    GLuint Compile(GLenum type, const char* source) {
+    // With `alpha`, BERRYSYNTH_ALPHA is defined after the source's #version line.
+    GLuint Compile(GLenum type, const char* source, bool alpha) {
         const GLuint s = gl.CreateShader(type);
-        gl.ShaderSource(s, 1, &source, nullptr);
+        const char* version_end = std::strchr(source, '\n') + 1;
+        const char* parts[3] = {source, alpha ? "#define BERRYSYNTH_ALPHA\n" : "", version_end};
+        const GLint lengths[3] = {static_cast<GLint>(version_end - source), -1, -1};
+        gl.ShaderSource(s, 3, parts, lengths);
         gl.CompileShader(s);
         GLint ok = 0;
         gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -391,9 +449,9 @@ struct Rasterizer::Impl {
         return s;
     }
 
-    GLuint Link(const char* vertex_source, const char* fragment_source) {
-        const GLuint vs = Compile(GL_VERTEX_SHADER, vertex_source);
-        const GLuint fs = Compile(GL_FRAGMENT_SHADER, fragment_source);
+    GLuint Link(const char* vertex_source, const char* fragment_source, bool alpha = false) {
+        const GLuint vs = Compile(GL_VERTEX_SHADER, vertex_source, alpha);
+        const GLuint fs = Compile(GL_FRAGMENT_SHADER, fragment_source, alpha);
         const GLuint p = gl.CreateProgram();
         gl.AttachShader(p, vs);
         gl.AttachShader(p, fs);
@@ -483,10 +541,11 @@ struct Rasterizer::Impl {
         GpuMesh g;
         g.material = m.material;
         g.bounds = scene::ComputeBounds(m);
-        g.cull_back_faces = scene::IsClosedOutward(m);
+        // Through a textured mesh's holes its inside shows, as the ray cast sees it.
+        g.cull_back_faces = !m.texture && scene::IsClosedOutward(m);
         g.index_count = static_cast<GLsizei>(3 * m.triangles.size());
         gl.CreateVertexArrays(1, &g.vao);
-        gl.CreateBuffers(4, g.buffers);
+        gl.CreateBuffers(5, g.buffers);
         const std::vector<Eigen::Vector3f>* attributes[3] = {&m.positions, &m.normals, &m.colors};
         for (GLuint a = 0; a < 3; ++a) {
             BERRYSYNTH_CHECK(attributes[a]->size() == m.positions.size());
@@ -496,17 +555,32 @@ struct Rasterizer::Impl {
             gl.VertexArrayAttribFormat(g.vao, a, 3, GL_FLOAT, GL_FALSE, 0);
             gl.VertexArrayAttribBinding(g.vao, a, a);
         }
-        gl.NamedBufferStorage(g.buffers[3], m.triangles.size() * sizeof(Eigen::Vector3i), m.triangles.data(), 0);
-        gl.VertexArrayElementBuffer(g.vao, g.buffers[3]);
+        if (m.texture) {
+            BERRYSYNTH_CHECK(m.uvs.size() == m.positions.size());
+            gl.NamedBufferStorage(g.buffers[3], m.uvs.size() * sizeof(Eigen::Vector2f), m.uvs.data(), 0);
+            gl.VertexArrayVertexBuffer(g.vao, 3, g.buffers[3], 0, sizeof(Eigen::Vector2f));
+            gl.EnableVertexArrayAttrib(g.vao, 3);
+            gl.VertexArrayAttribFormat(g.vao, 3, 2, GL_FLOAT, GL_FALSE, 0);
+            gl.VertexArrayAttribBinding(g.vao, 3, 3);
+            const scene::Texture& t = *m.texture;
+            gl.CreateTextures(GL_TEXTURE_2D, 1, &g.texture);
+            gl.TextureStorage2D(g.texture, 1, GL_SRGB8_ALPHA8, t.width, t.height);
+            gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+            gl.TextureSubImage2D(g.texture, 0, 0, 0, t.width, t.height, GL_RGBA, GL_UNSIGNED_BYTE, t.rgba.data());
+        }
+        gl.NamedBufferStorage(g.buffers[4], m.triangles.size() * sizeof(Eigen::Vector3i), m.triangles.data(), 0);
+        gl.VertexArrayElementBuffer(g.vao, g.buffers[4]);
         CheckGl("mesh upload");
         return g;
     }
 };
 
 Rasterizer::Rasterizer(GlContext& context) : impl_(std::make_unique<Impl>(context)) {
-    impl_->geometry_program = impl_->Link(kVertexShader, kGeometryFragmentShader);
+    for (const bool alpha : {false, true}) {
+        impl_->geometry_program[alpha] = impl_->Link(kVertexShader, kGeometryFragmentShader, alpha);
+        impl_->shadow_program[alpha] = impl_->Link(kShadowVertexShader, kShadowFragmentShader, alpha);
+    }
     impl_->lighting_program = impl_->Link(kLightingVertexShader, kLightingFragmentShader);
-    impl_->shadow_program = impl_->Link(kShadowVertexShader, kShadowFragmentShader);
     impl_->gl.CreateVertexArrays(1, &impl_->empty_vao);
 }
 
@@ -516,9 +590,11 @@ Rasterizer::~Rasterizer() {
     gl.DeleteVertexArrays(1, &impl_->empty_vao);
     if (impl_->shadow_fbo) gl.DeleteFramebuffers(1, &impl_->shadow_fbo);
     if (impl_->shadow_maps) gl.DeleteTextures(1, &impl_->shadow_maps);
-    gl.DeleteProgram(impl_->geometry_program);
+    for (int alpha = 0; alpha < 2; ++alpha) {
+        gl.DeleteProgram(impl_->geometry_program[alpha]);
+        gl.DeleteProgram(impl_->shadow_program[alpha]);
+    }
     gl.DeleteProgram(impl_->lighting_program);
-    gl.DeleteProgram(impl_->shadow_program);
 }
 
 void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, cv::Mat& depth_m) {
@@ -574,12 +650,10 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
     if (layers > 0) {
         gl.BindFramebuffer(GL_FRAMEBUFFER, r.shadow_fbo);
         gl.Viewport(0, 0, kShadowMapPx, kShadowMapPx);
-        gl.UseProgram(r.shadow_program);
         // Slope-scaled offset against acne on the casters' own lit faces.
         gl.Enable(GL_POLYGON_OFFSET_FILL);
         gl.PolygonOffset(2.0f, 4.0f);
         gl.Enable(GL_SCISSOR_TEST);
-        const GLint clip_loc = gl.GetUniformLocation(r.shadow_program, "clip_from_object");
         // The map's [0, 1]^3 back to clip space.
         Eigen::Matrix4d clip_from_map = 2 * Eigen::Matrix4d::Identity();
         clip_from_map(3, 3) = 1;
@@ -592,12 +666,20 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
             gl.Scissor(0, 0, views[i]->side + 1, views[i]->side + 1);
             gl.ClearNamedFramebufferfv(r.shadow_fbo, GL_DEPTH, 0, &far_depth);
             const Eigen::Matrix4d clip_from_world = clip_from_map * views[i]->map_from_world;
-            for (const scene::Instance& inst : frame.instances) {
-                if (inst.category == scene::Category::kGround) continue;
-                const GpuMesh& m = r.Upload(*inst.asset);
-                const Eigen::Matrix4f clip_from_object = (clip_from_world * inst.world_from_object.matrix()).cast<float>();
-                gl.UniformMatrix4fv(clip_loc, 1, GL_FALSE, clip_from_object.data());
-                r.Draw(m);
+            for (const bool alpha : {false, true}) {
+                const GLuint program = r.shadow_program[alpha];
+                gl.UseProgram(program);
+                const GLint clip_loc = gl.GetUniformLocation(program, "clip_from_object");
+                if (alpha) gl.Uniform1i(gl.GetUniformLocation(program, "albedo_map"), kAlbedoUnit);
+                for (const scene::Instance& inst : frame.instances) {
+                    if (inst.category == scene::Category::kGround) continue;
+                    const GpuMesh& m = r.Upload(*inst.asset);
+                    if ((m.texture != 0) != alpha) continue;
+                    const Eigen::Matrix4f clip_from_object = (clip_from_world * inst.world_from_object.matrix()).cast<float>();
+                    gl.UniformMatrix4fv(clip_loc, 1, GL_FALSE, clip_from_object.data());
+                    if (alpha) gl.BindTextureUnit(kAlbedoUnit, m.texture);
+                    r.Draw(m);
+                }
             }
         }
         gl.Disable(GL_POLYGON_OFFSET_FILL);
@@ -627,29 +709,36 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
     gl.ClearNamedFramebufferfv(r.geometry_fbo, GL_COLOR, 2, zero);
     gl.ClearNamedFramebufferfv(r.geometry_fbo, GL_DEPTH, 0, &far_depth);
 
-    gl.UseProgram(r.geometry_program);
-    const auto geometry_loc = [&](const char* name) { return gl.GetUniformLocation(r.geometry_program, name); };
-    gl.UniformMatrix4fv(geometry_loc("clip_from_camera"), 1, GL_FALSE, clip_from_camera.data());
-    const GLint camera_from_object_loc = geometry_loc("camera_from_object");
-    const GLint normal_loc = geometry_loc("normal_camera_from_object");
-    const GLint roughness_loc = geometry_loc("roughness");
-    const GLint specular_loc = geometry_loc("specular");
-    // Nearest first, so that the depth test rejects hidden fragments before they are written.
+    // Nearest first, so that the depth test rejects hidden fragments before they are written;
+    // opaque meshes before textured ones, whose discarding program tests depth late.
     std::vector<const scene::Instance*> order;
     for (const scene::Instance& inst : frame.instances) order.push_back(&inst);
     const auto depth = [&](const scene::Instance* inst) { return (camera_from_world * inst->world_from_object.translation()).z(); };
     std::sort(order.begin(), order.end(), [&](const auto* a, const auto* b) { return depth(a) < depth(b); });
-    for (const scene::Instance* instance : order) {
-        const scene::Instance& inst = *instance;
-        const GpuMesh& m = r.Upload(*inst.asset);
-        const Eigen::Isometry3d camera_from_object = camera_from_world * inst.world_from_object;
-        const Eigen::Matrix4f mv = camera_from_object.matrix().cast<float>();
-        const Eigen::Matrix3f nm = camera_from_object.linear().inverse().transpose().cast<float>();
-        gl.UniformMatrix4fv(camera_from_object_loc, 1, GL_FALSE, mv.data());
-        gl.UniformMatrix3fv(normal_loc, 1, GL_FALSE, nm.data());
-        gl.Uniform1f(roughness_loc, m.material.roughness);
-        gl.Uniform1f(specular_loc, m.material.specular);
-        r.Draw(m);
+    for (const bool alpha : {false, true}) {
+        const GLuint program = r.geometry_program[alpha];
+        gl.UseProgram(program);
+        const auto geometry_loc = [&](const char* name) { return gl.GetUniformLocation(program, name); };
+        gl.UniformMatrix4fv(geometry_loc("clip_from_camera"), 1, GL_FALSE, clip_from_camera.data());
+        const GLint camera_from_object_loc = geometry_loc("camera_from_object");
+        const GLint normal_loc = geometry_loc("normal_camera_from_object");
+        const GLint roughness_loc = geometry_loc("roughness");
+        const GLint specular_loc = geometry_loc("specular");
+        if (alpha) gl.Uniform1i(geometry_loc("albedo_map"), kAlbedoUnit);
+        for (const scene::Instance* instance : order) {
+            const scene::Instance& inst = *instance;
+            const GpuMesh& m = r.Upload(*inst.asset);
+            if ((m.texture != 0) != alpha) continue;
+            const Eigen::Isometry3d camera_from_object = camera_from_world * inst.world_from_object;
+            const Eigen::Matrix4f mv = camera_from_object.matrix().cast<float>();
+            const Eigen::Matrix3f nm = camera_from_object.linear().inverse().transpose().cast<float>();
+            gl.UniformMatrix4fv(camera_from_object_loc, 1, GL_FALSE, mv.data());
+            gl.UniformMatrix3fv(normal_loc, 1, GL_FALSE, nm.data());
+            gl.Uniform1f(roughness_loc, m.material.roughness);
+            gl.Uniform1f(specular_loc, m.material.specular);
+            if (alpha) gl.BindTextureUnit(kAlbedoUnit, m.texture);
+            r.Draw(m);
+        }
     }
     gl.Disable(GL_CULL_FACE);
     r.CheckGl("geometry pass");
