@@ -1,0 +1,9 @@
+# Unknown leaf form: a plant's leaflets are geometry or alpha-textured cards.
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.3, 0.1], target: [0, 0, 0.1]}
+foliage:
+  - {position: [0, 0, 0], leaves: sprites}
+fruit:
+  - procedural: {shape: conical}
+    position: on_plants
