@@ -76,7 +76,6 @@ uint64_t StreamSeed(uint64_t seed, uint64_t stream) {
     return rng.Next();
 }
 
-
 void CheckRange(const std::string& name, float value, Range range) {
     if (value >= range.lo && value <= range.hi) return;  // NaN fails both comparisons
     ThrowBadInput(name + " = " + FormatNumber(value) + " is outside its valid range [" +
@@ -469,8 +468,9 @@ class CardAtlas {
         // Texel coordinates (continuous, y down) of a flat point.
         Eigen::Vector2f Texels(const Eigen::Vector2f& flat) const {
             const float inner = kCardTile - 2 * kCardPad;
-            return origin + Eigen::Vector2f(kCardPad + (flat.x() - min.x()) / (max.x() - min.x()) * inner,
-                                            kCardPad + (max.y() - flat.y()) / (max.y() - min.y()) * inner);
+            return origin +
+                   Eigen::Vector2f(kCardPad + (flat.x() - min.x()) / (max.x() - min.x()) * inner,
+                                   kCardPad + (max.y() - flat.y()) / (max.y() - min.y()) * inner);
         }
         Eigen::Vector2f Uv(const Eigen::Vector2f& flat) const {
             const Eigen::Vector2f t = Texels(flat);
@@ -486,7 +486,8 @@ class CardAtlas {
             card.min = card.min.cwiseMin(q);
             card.max = card.max.cwiseMax(q);
         }
-        card.origin = Eigen::Vector2f((next_ % per_row_) * kCardTile, (next_ / per_row_) * kCardTile);
+        card.origin =
+            Eigen::Vector2f((next_ % per_row_) * kCardTile, (next_ / per_row_) * kCardTile);
         ++next_;
         const float inner = kCardTile - 2 * kCardPad;
         const Eigen::Vector2f size = card.max - card.min;
@@ -501,11 +502,13 @@ class CardAtlas {
                 crossings.push_back(a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
             }
             std::sort(crossings.begin(), crossings.end());
-            uint8_t* row = &texture_->rgba[4 * ((static_cast<size_t>(card.origin.y()) + r) * texture_->width +
-                                                 static_cast<size_t>(card.origin.x()))];
+            uint8_t* row =
+                &texture_->rgba[4 * ((static_cast<size_t>(card.origin.y()) + r) * texture_->width +
+                                     static_cast<size_t>(card.origin.x()))];
             for (int c = kCardPad; c < kCardTile - kCardPad; ++c) {
                 const float x = card.min.x() + (c + 0.5f - kCardPad) / inner * size.x();
-                const size_t inside = std::upper_bound(crossings.begin(), crossings.end(), x) - crossings.begin();
+                const size_t inside =
+                    std::upper_bound(crossings.begin(), crossings.end(), x) - crossings.begin();
                 if (inside % 2 == 1) std::fill_n(row + 4 * c, 4, uint8_t{255});
             }
         }
@@ -540,8 +543,10 @@ void AppendLeafletCard(const std::vector<Column>& columns, const LeafParams& p,
     Mesh front;
     for (int i = 0; i <= kAlong; ++i) {
         for (int j = 0; j < 3; ++j) {
-            const Eigen::Vector2f flat(card.min.x() + (card.max.x() - card.min.x()) * i / kAlong, across[j]);
-            front.positions.push_back(FoldAndDroop(frame, flat, j == 2, j == 1, 0.0f, fold, curvature));
+            const Eigen::Vector2f flat(card.min.x() + (card.max.x() - card.min.x()) * i / kAlong,
+                                       across[j]);
+            front.positions.push_back(
+                FoldAndDroop(frame, flat, j == 2, j == 1, 0.0f, fold, curvature));
             front.uvs.push_back(card.Uv(flat));
         }
     }
@@ -556,17 +561,20 @@ void AppendLeafletCard(const std::vector<Column>& columns, const LeafParams& p,
     Mesh blade;
     for (int face = 0; face < 2; ++face) {
         const float sign = face == 0 ? 1.0f : -1.0f;
-        const Eigen::Vector3f colour = ((face == 0 ? colours.upper : colours.lower) * shade).cwiseMin(1.0f);
+        const Eigen::Vector3f colour =
+            ((face == 0 ? colours.upper : colours.lower) * shade).cwiseMin(1.0f);
         const int offset = static_cast<int>(blade.positions.size());
         for (size_t v = 0; v < front.positions.size(); ++v) {
-            blade.positions.push_back(front.positions[v] + 0.5f * sign * kBladeThickness_m * front.normals[v]);
+            blade.positions.push_back(front.positions[v] +
+                                      0.5f * sign * kBladeThickness_m * front.normals[v]);
             blade.normals.push_back(sign * front.normals[v]);
             blade.colors.push_back(colour);
             blade.uvs.push_back(front.uvs[v]);
         }
         for (const Eigen::Vector3i& t : front.triangles) {
             const Eigen::Vector3i o = Eigen::Vector3i::Constant(offset);
-            blade.triangles.push_back(face == 0 ? Eigen::Vector3i(t + o) : Eigen::Vector3i(t[0], t[2], t[1]) + o);
+            blade.triangles.push_back(face == 0 ? Eigen::Vector3i(t + o)
+                                                : Eigen::Vector3i(t[0], t[2], t[1]) + o);
         }
     }
     out.Append(blade);
