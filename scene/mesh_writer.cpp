@@ -13,9 +13,13 @@
 
 #include "scene/error.h"
 
+#include <assimp/GltfMaterial.h>
+#include <assimp/material.h>
 #include <assimp/scene.h>
 
 #include <assimp/Exporter.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 namespace berrysynth::scene {
 namespace {
@@ -161,6 +165,27 @@ void WriteGlb(const Mesh& mesh, const std::filesystem::path& path,
     scene.mMaterials = new aiMaterial*[1]{new aiMaterial};
     const aiString material_name("berrysynth");
     scene.mMaterials[0]->AddProperty(&material_name, AI_MATKEY_NAME);
+    if (mesh.texture) {
+        // Embedded as PNG ("*0"), its alpha as glTF's MASK coverage, which LoadMesh reads back.
+        const Texture& t = *mesh.texture;
+        const cv::Mat rgba(t.height, t.width, CV_8UC4, const_cast<uint8_t*>(t.rgba.data()));
+        cv::Mat bgra(rgba.size(), CV_8UC4);
+        const int from_to[] = {0, 2, 1, 1, 2, 0, 3, 3};
+        cv::mixChannels(&rgba, 1, &bgra, 1, from_to, 4);
+        std::vector<uchar> png;
+        if (!cv::imencode(".png", bgra, png)) Fail(path, "its texture cannot be encoded as PNG");
+        aiTexture* texture = new aiTexture;
+        texture->mWidth = static_cast<unsigned>(png.size());  // compressed: mHeight 0, mWidth bytes
+        texture->mHeight = 0;
+        std::strcpy(texture->achFormatHint, "png");
+        texture->pcData = new aiTexel[(png.size() + sizeof(aiTexel) - 1) / sizeof(aiTexel)];
+        std::memcpy(texture->pcData, png.data(), png.size());
+        scene.mNumTextures = 1;
+        scene.mTextures = new aiTexture*[1]{texture};
+        const aiString embedded("*0"), mask("MASK");
+        scene.mMaterials[0]->AddProperty(&embedded, AI_MATKEY_TEXTURE_DIFFUSE(0));
+        scene.mMaterials[0]->AddProperty(&mask, AI_MATKEY_GLTF_ALPHAMODE);
+    }
     scene.mNumMeshes = 1;
     scene.mMeshes = new aiMesh*[1]{new aiMesh};
     aiMesh& m = *scene.mMeshes[0];
@@ -215,6 +240,9 @@ void WriteGlb(const Mesh& mesh, const std::filesystem::path& path,
 void WriteMeshFile(const Mesh& mesh, const std::filesystem::path& path,
                    const std::vector<std::pair<std::string, Eigen::Vector3f>>& empty_nodes) {
     const std::string ext = path.extension().string();
+    if (mesh.texture && (ext == ".ply" || ext == ".obj")) {
+        ThrowBadInput(path.string() + ": a mesh with a texture (alpha-textured leaf cards) is written as .glb only; PLY and OBJ would lose its holes");
+    }
     if (ext == ".ply") {
         WritePly(mesh, path);
     } else if (ext == ".obj") {

@@ -26,13 +26,15 @@ void WritePly(const Mesh& mesh, const std::filesystem::path& path, double scale 
 void WriteObj(const Mesh& mesh, const std::filesystem::path& path);
 
 // Binary glTF 2.0 (through assimp's exporter): positions, normals, linear vertex colours
-// (COLOR_0, as glTF specifies), UVs when present, one material; plus an empty node per entry of
+// (COLOR_0, as glTF specifies), UVs when present, one material (with the mesh's texture, if any,
+// embedded as PNG with alphaMode MASK, as LoadMesh keeps it); plus an empty node per entry of
 // `empty_nodes` at that position (make-berry's "stem" and "tip", which LoadMesh reads back).
 void WriteGlb(const Mesh& mesh, const std::filesystem::path& path,
               const std::vector<std::pair<std::string, Eigen::Vector3f>>& empty_nodes = {});
 
 // One of the three by the extension of `path` (.ply, .obj, .glb; `empty_nodes` only reach a GLB).
-// Any other extension is bad input: "<path>: unsupported extension '<ext>' (use .ply, .obj or .glb)".
+// Any other extension is bad input: "<path>: unsupported extension '<ext>' (use .ply, .obj or .glb)",
+// and so is .ply or .obj for a mesh with a texture.
 void WriteMeshFile(const Mesh& mesh, const std::filesystem::path& path,
                    const std::vector<std::pair<std::string, Eigen::Vector3f>>& empty_nodes = {});
 

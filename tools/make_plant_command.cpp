@@ -14,6 +14,7 @@ Command AddMakePlantCommand(CLI::App& app) {
         std::filesystem::path out;
         scene::PlantParams p = scene::DefaultPlant();
         double leaflet_length_mm = 0;
+        std::string leaves = "geometry";
     };
     auto args = std::make_shared<Args>();
     CLI::App* sub = app.add_subcommand("make-plant", "Write a procedural strawberry plant (leaf rosette) mesh (PLY, OBJ or GLB) and print its truss points");
@@ -22,9 +23,12 @@ Command AddMakePlantCommand(CLI::App& app) {
     sub->add_option("--leaf-count", args->p.leaf_count, "Number of trifoliate leaves [1, 64]");
     sub->add_option("--leaflet-length-mm", args->leaflet_length_mm, "Typical terminal leaflet length [40, 90] (default 65)");
     sub->add_option("--lod", args->p.lod, "Level of detail in [0, 1]");
+    sub->add_option("--leaves", args->leaves, "geometry, or cards: alpha-textured leaflet cards (.glb only, the texture embedded)")
+        ->check(CLI::IsMember({"geometry", "cards"}));
     return {sub, [args] {
                 scene::PlantParams p = args->p;
                 if (args->leaflet_length_mm > 0) p.leaf.leaflet_length_m = static_cast<float>(args->leaflet_length_mm / 1000);
+                p.leaves = args->leaves == "cards" ? scene::LeafForm::kCards : scene::LeafForm::kGeometry;
                 const scene::Plant plant = scene::GeneratePlant(p);
                 scene::WriteMeshFile(plant.leaves, args->out);
                 nlohmann::ordered_json truss = nlohmann::ordered_json::array();

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scene/mesh_loader.h"
+#include "scene/procedural/foliage.h"
 #include "scene/procedural/strawberry.h"
 #include "tests/test_paths.h"
 #include "tests/tools/cli.h"
@@ -165,6 +166,38 @@ TEST(MeshCliTest, MakePlantWritesALoadableDeterministicPlant) {
     EXPECT_NE(bad.output.find("unsupported extension '.stl'"), std::string::npos) << bad.output;
     const CommandResult range = RunBerrysynth("make-plant --leaf-count 0 -o '" + (dir / "p.ply").string() + "'");
     EXPECT_EQ(range.exit_code, 2) << range.output;
+}
+
+// make-plant --leaves cards writes a GLB whose embedded PNG and alphaMode MASK LoadMesh reads back
+// as the generator's texture, every texel; PLY and OBJ, which would lose the holes, are refused.
+TEST(MeshCliTest, MakePlantCardsRoundTripTheirTextureThroughGlb) {
+    const fs::path dir = ScratchDir();
+    const nlohmann::json made = RunJson("make-plant --seed 5 --leaf-count 4 --leaves cards -o '" + (dir / "cards.glb").string() + "'");
+    scene::PlantParams p = scene::DefaultPlant();
+    p.seed = 5;
+    p.leaf_count = 4;
+    p.leaves = scene::LeafForm::kCards;
+    const scene::Mesh generated = scene::GeneratePlant(p).leaves;
+    const scene::Mesh loaded = scene::LoadMesh(dir / "cards.glb", {"test"}).mesh;
+    EXPECT_EQ(loaded.TriangleCount(), made["triangles"].get<size_t>());
+    ASSERT_NE(loaded.texture, nullptr);
+    EXPECT_EQ(loaded.texture->width, generated.texture->width);
+    EXPECT_EQ(loaded.texture->height, generated.texture->height);
+    EXPECT_TRUE(loaded.texture->rgba == generated.texture->rgba);
+    // Every vertex keeps its uv (glTF's v runs down; assimp flips it both ways).
+    ASSERT_EQ(loaded.uvs.size(), loaded.positions.size());
+    int matched = 0;
+    for (size_t i = 0; i < loaded.positions.size(); ++i) {
+        for (size_t j = 0; j < generated.positions.size(); ++j) {
+            if ((loaded.positions[i] - generated.positions[j]).norm() > 1e-6f || (loaded.uvs[i] - generated.uvs[j]).norm() > 1e-6f) continue;
+            ++matched;
+            break;
+        }
+    }
+    EXPECT_EQ(matched, static_cast<int>(loaded.positions.size()));
+    const CommandResult ply = RunBerrysynth("make-plant --leaves cards -o '" + (dir / "cards.ply").string() + "'");
+    EXPECT_EQ(ply.exit_code, 2);
+    EXPECT_NE(ply.output.find("is written as .glb only"), std::string::npos) << ply.output;
 }
 
 // The committed contact sheet's script still renders with this build's spec language, and its
