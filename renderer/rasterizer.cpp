@@ -65,6 +65,7 @@ namespace {
     X(PFNGLDRAWARRAYSPROC, DrawArrays)                                                          \
     X(PFNGLTEXTURESTORAGE2DPROC, TextureStorage2D)                                              \
     X(PFNGLTEXTURESUBIMAGE2DPROC, TextureSubImage2D)                                            \
+    X(PFNGLGENERATETEXTUREMIPMAPPROC, GenerateTextureMipmap)                                    \
     X(PFNGLNAMEDFRAMEBUFFERTEXTUREPROC, NamedFramebufferTexture)                                \
     X(PFNGLCREATEFRAMEBUFFERSPROC, CreateFramebuffers)                                          \
     X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)                                          \
@@ -117,6 +118,7 @@ constexpr GLuint kAlbedoUnit = 4;  // the texture unit of a mesh's texture
     "#ifdef BERRYSYNTH_ALPHA\n"                                                                 \
     "in vec2 uv;\n"                                                                             \
     "uniform sampler2D albedo_map;\n"                                                           \
+    "uniform bool has_holes;\n"                                                                 \
     "vec4 Texel() {\n"                                                                          \
     "    ivec2 size = textureSize(albedo_map, 0);\n"                                            \
     "    vec2 t = vec2(uv.x, 1.0 - uv.y);\n"                                                    \
@@ -169,7 +171,9 @@ uniform float specular;
 void main() {
     vec3 base = albedo;
 #ifdef BERRYSYNTH_ALPHA
-    vec4 t = Texel();
+    // An opaque texture (the procedural ground's tile) is filtered through its mipmaps instead,
+    // or its fine texels would alias into noise towards the horizon.
+    vec4 t = has_holes ? Texel() : texture(albedo_map, vec2(uv.x, 1.0 - uv.y));
     if (t.a < 0.5) discard;
     base *= t.rgb;
 #endif
@@ -311,6 +315,7 @@ struct GpuMesh {
     GLuint vao = 0;
     GLuint buffers[5] = {};  // positions, normals, colours, uvs (textured meshes), triangles
     GLuint texture = 0;      // scene::Mesh::texture, or 0
+    bool has_holes = false;  // the texture's (scene::Texture::HasHoles); without, it is mipmapped
     GLsizei index_count = 0;
     scene::Material material;
     scene::Bounds bounds;  // model coordinates: fits the shadow maps to the casters
@@ -563,10 +568,17 @@ struct Rasterizer::Impl {
             gl.VertexArrayAttribFormat(g.vao, 3, 2, GL_FLOAT, GL_FALSE, 0);
             gl.VertexArrayAttribBinding(g.vao, 3, 3);
             const scene::Texture& t = *m.texture;
+            g.has_holes = t.HasHoles();
+            const int levels = g.has_holes ? 1 : 1 + static_cast<int>(std::log2(std::max(t.width, t.height)));
             gl.CreateTextures(GL_TEXTURE_2D, 1, &g.texture);
-            gl.TextureStorage2D(g.texture, 1, GL_SRGB8_ALPHA8, t.width, t.height);
+            gl.TextureStorage2D(g.texture, levels, GL_SRGB8_ALPHA8, t.width, t.height);
             gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
             gl.TextureSubImage2D(g.texture, 0, 0, 0, t.width, t.height, GL_RGBA, GL_UNSIGNED_BYTE, t.rgba.data());
+            if (!g.has_holes) {
+                gl.GenerateTextureMipmap(g.texture);
+                gl.TextureParameteri(g.texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+                gl.TextureParameteri(g.texture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+            }
         }
         gl.NamedBufferStorage(g.buffers[4], m.triangles.size() * sizeof(Eigen::Vector3i), m.triangles.data(), 0);
         gl.VertexArrayElementBuffer(g.vao, g.buffers[4]);
@@ -725,6 +737,7 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
         const GLint roughness_loc = geometry_loc("roughness");
         const GLint specular_loc = geometry_loc("specular");
         if (alpha) gl.Uniform1i(geometry_loc("albedo_map"), kAlbedoUnit);
+        const GLint has_holes_loc = alpha ? geometry_loc("has_holes") : -1;
         for (const scene::Instance* instance : order) {
             const scene::Instance& inst = *instance;
             const GpuMesh& m = r.Upload(*inst.asset);
@@ -736,7 +749,10 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
             gl.UniformMatrix3fv(normal_loc, 1, GL_FALSE, nm.data());
             gl.Uniform1f(roughness_loc, m.material.roughness);
             gl.Uniform1f(specular_loc, m.material.specular);
-            if (alpha) gl.BindTextureUnit(kAlbedoUnit, m.texture);
+            if (alpha) {
+                gl.BindTextureUnit(kAlbedoUnit, m.texture);
+                gl.Uniform1i(has_holes_loc, m.has_holes);
+            }
             r.Draw(m);
         }
     }

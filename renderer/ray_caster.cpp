@@ -122,8 +122,8 @@ struct RayCaster::Impl {
         for (size_t i = 0; i < m.triangles.size(); ++i) {
             for (int k = 0; k < 3; ++k) idx[3 * i + k] = static_cast<unsigned>(m.triangles[i][k]);
         }
-        // Only textured meshes pay for a filter: Embree calls it on every candidate hit.
-        if (m.texture) {
+        // Only meshes with holes pay for a filter: Embree calls it on every candidate hit.
+        if (m.texture && m.texture->HasHoles()) {
             BERRYSYNTH_CHECK(m.uvs.size() == m.positions.size());
             b.alpha = std::make_unique<AlphaMask>();
             b.alpha->texture = m.texture;

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "scene/mesh_loader.h"
+#include "scene/procedural/ground.h"
 #include "scene/rng.h"
 
 namespace berrysynth::scene {
@@ -14,13 +15,22 @@ namespace {
 // in the gaps between leaves.
 constexpr float kOccupancyCell_m = 0.005f;
 
-Mesh GroundQuad(const BackgroundSpec& bg) {
+// The ground plane; with its procedural tile repeating every kGroundTileM, the colour divided
+// by the tile's mean so that the material keeps its mean albedo.
+Mesh GroundQuad(const BackgroundSpec& bg, uint64_t seed) {
     const float h = static_cast<float>(bg.ground_size_m / 2);
     Mesh m;
     m.positions = {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}};
     m.normals.assign(4, Eigen::Vector3f::UnitZ());
-    m.colors.assign(4, *bg.ground_color);
-    m.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    Eigen::Vector3f color = *bg.ground_color;
+    if (bg.ground_texture) {
+        GroundTile tile = MakeGroundTile(bg.ground_kind, seed);
+        color /= tile.mean_factor;
+        m.texture = std::make_shared<const Texture>(std::move(tile.texture));
+    }
+    m.colors.assign(4, color);
+    const float repeats = static_cast<float>(bg.ground_size_m / kGroundTileM);
+    m.uvs = {{0, 0}, {repeats, 0}, {repeats, repeats}, {0, repeats}};
     m.triangles = {{0, 1, 2}, {0, 2, 3}};
     m.material = bg.ground_material;
     return m;
@@ -157,7 +167,7 @@ AssetLibrary::AssetLibrary(const SceneSpec& spec) {
         Asset g;
         g.id = NextAssetId();
         g.name = "ground";
-        g.mesh = GroundQuad(spec.background);
+        g.mesh = GroundQuad(spec.background, spec.seed);
         ground_ = std::make_shared<const Asset>(std::move(g));
     }
 }

@@ -20,6 +20,13 @@ size_t Texture::Texel(float u, float v) const {
     return 4 * (static_cast<size_t>(wrap(1.0f - v, height)) * width + wrap(u, width));
 }
 
+bool Texture::HasHoles() const {
+    for (size_t i = 3; i < rgba.size(); i += 4) {
+        if (rgba[i] < 128) return true;
+    }
+    return false;
+}
+
 void Mesh::Append(const Mesh& other) {
     BERRYSYNTH_CHECK(other.texture == nullptr || other.texture == texture);
     const int offset = static_cast<int>(positions.size());

@@ -28,6 +28,8 @@ struct Texture {
     size_t Texel(float u, float v) const;
     // Whether (u, v) is surface: alpha >= 128 (glTF's default alphaCutoff 0.5).
     bool Covers(float u, float v) const { return rgba[Texel(u, v) + 3] >= 128; }
+    // Whether any texel is a hole.
+    bool HasHoles() const;
 };
 
 struct Mesh {
@@ -38,8 +40,9 @@ struct Mesh {
     std::vector<Eigen::Vector3i> triangles;  // counter-clockwise seen from outside
     Material material;
     // Optional, for every triangle through `uvs` (which it needs): the albedo is colour times
-    // the texel's (linear) colour, and texels of alpha < 128 are holes (Texture::Covers). Only
-    // textures with holes are kept; opaque ones are baked into `colors` (scene/mesh_loader.h).
+    // the texel's (linear) colour, and texels of alpha < 128 are holes (Texture::Covers). Files
+    // keep only textures with holes, opaque ones are baked into `colors` (scene/mesh_loader.h);
+    // the procedural ground's opaque tile is finer than its four vertices could hold.
     // Shared: copies of a mesh share its texture.
     std::shared_ptr<const Texture> texture;
 

@@ -14,6 +14,7 @@
 #include "scene/camera_presets.h"
 #include "scene/error.h"
 #include "scene/mesh.h"
+#include "scene/procedural/ground.h"
 #include "scene/spec/scalar.h"
 
 namespace berrysynth::scene {
@@ -74,6 +75,8 @@ struct BackgroundSpec {
     FileLoc images_loc;
     std::optional<Eigen::Vector3f> ground_color;  // a ground plane at z = ground_height_m
     Material ground_material;
+    GroundKind ground_kind = GroundKind::kSoil;
+    bool ground_texture = true;  // the kind's procedural tile (scene/procedural/ground.h)
     double ground_height_m = 0;
     double ground_size_m = 4;
     FileLoc loc;

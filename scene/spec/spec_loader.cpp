@@ -364,17 +364,18 @@ BackgroundSpec ReadBackground(const Reader& r, const YAML::Node& node) {
         std::sort(b.images.begin(), b.images.end());
     }
     if (const YAML::Node g = node["ground"]) {
-        r.ExpectMap(g, "background.ground", {"material", "color", "height_m", "size_m"});
+        r.ExpectMap(g, "background.ground", {"material", "color", "texture", "height_m", "size_m"});
         // Presets: linear colour, roughness, reflectance at normal incidence.
         struct GroundPreset {
             const char* name;
+            GroundKind kind;
             Eigen::Vector3f linear;
             Material material;
         };
         static const GroundPreset kGrounds[] = {
-            {"soil", {0.12f, 0.08f, 0.05f}, {0.9f, 0.04f}},
-            {"plastic_mulch", {0.005f, 0.005f, 0.0055f}, {0.3f, 0.05f}},  // black polyethylene film
-            {"table", {0.34f, 0.32f, 0.27f}, {0.55f, 0.04f}},             // a laminate bench top
+            {"soil", GroundKind::kSoil, {0.12f, 0.08f, 0.05f}, {0.9f, 0.04f}},
+            {"plastic_mulch", GroundKind::kPlasticMulch, {0.005f, 0.005f, 0.0055f}, {0.3f, 0.05f}},  // black polyethylene film
+            {"table", GroundKind::kTable, {0.34f, 0.32f, 0.27f}, {0.55f, 0.04f}},                    // a laminate bench top
         };
         const GroundPreset* preset = &kGrounds[0];
         if (const YAML::Node m = g["material"]) {
@@ -386,6 +387,12 @@ BackgroundSpec ReadBackground(const Reader& r, const YAML::Node& node) {
             if (!preset) r.Fail(m, "unknown background.ground.material '" + name + "' (valid: soil, plastic_mulch, table)");
         }
         b.ground_material = preset->material;
+        b.ground_kind = preset->kind;
+        if (const YAML::Node t = g["texture"]) {
+            const std::string texture = r.String(t, "background.ground.texture");
+            if (texture != "procedural" && texture != "none") r.Fail(t, "background.ground.texture must be procedural or none, not '" + texture + "'");
+            b.ground_texture = texture == "procedural";
+        }
         b.ground_color = g["color"] ? r.Color(g["color"], "background.ground.color") : preset->linear;
         if (g["height_m"]) b.ground_height_m = r.Number(g["height_m"], "background.ground.height_m");
         if (g["size_m"]) b.ground_size_m = r.Number(g["size_m"], "background.ground.size_m", 1e-3, 1e4);

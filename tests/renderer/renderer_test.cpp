@@ -159,7 +159,7 @@ TEST(RendererTest, RasterAndRayCastAgreeAmongAlphaCardLeaves) {
         };
         int cards = 0;
         for (scene::Instance& inst : opaque.instances) {
-            if (!inst.asset->mesh.texture) continue;
+            if (inst.category != scene::Category::kLeaf || !inst.asset->mesh.texture) continue;  // the ground has its tile
             ++cards;
             scene::Asset a = *inst.asset;
             a.id = scene::NextAssetId();
@@ -189,7 +189,7 @@ TEST(RendererTest, AlphaCardLeavesPictures) {
     const scene::FrameDescription frame = scene::SampleFrame(spec, assets, 1);
     scene::FrameDescription opaque = frame;
     for (scene::Instance& inst : opaque.instances) {
-        if (!inst.asset->mesh.texture) continue;
+        if (inst.category != scene::Category::kLeaf || !inst.asset->mesh.texture) continue;
         scene::Asset a = *inst.asset;
         a.id = scene::NextAssetId();
         a.mesh.texture = nullptr;
