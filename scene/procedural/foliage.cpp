@@ -437,6 +437,15 @@ std::vector<Eigen::Vector2f> Outline(const std::vector<Column>& columns) {
     return outline;
 }
 
+// Appends `front`'s triangles to `blade` with their vertices from `offset` on, wound the other
+// way for a blade's back face.
+void AppendFaceTriangles(const Mesh& front, int offset, bool back, Mesh& blade) {
+    const Eigen::Vector3i o = Eigen::Vector3i::Constant(offset);
+    for (const Eigen::Vector3i& t : front.triangles) {
+        blade.triangles.push_back(back ? Eigen::Vector3i(t[0], t[2], t[1]) + o : Eigen::Vector3i(t + o));
+    }
+}
+
 // The texture of a card plant: square tiles of kCardTile texels, tile 0 opaque white (the
 // stalks' uvs point at its centre), then one per leaflet: its outline opaque white on
 // transparent, kCardPad texels clear of the tile's edge so that no card samples its neighbour.
@@ -571,11 +580,7 @@ void AppendLeafletCard(const std::vector<Column>& columns, const LeafParams& p,
             blade.colors.push_back(colour);
             blade.uvs.push_back(front.uvs[v]);
         }
-        for (const Eigen::Vector3i& t : front.triangles) {
-            const Eigen::Vector3i o = Eigen::Vector3i::Constant(offset);
-            blade.triangles.push_back(face == 0 ? Eigen::Vector3i(t + o)
-                                                : Eigen::Vector3i(t[0], t[2], t[1]) + o);
-        }
+        AppendFaceTriangles(front, offset, face == 1, blade);
     }
     out.Append(blade);
 }
@@ -691,11 +696,7 @@ void AppendLeaflet(const std::vector<Column>& columns, const LeafParams& p, cons
                 (base_colour * shade[v] * lateral_shade).cwiseMin(1.0f).cwiseMax(0.0f));
             blade.uvs.push_back(front.uvs[v]);
         }
-        for (const Eigen::Vector3i& t : front.triangles) {
-            const Eigen::Vector3i o = Eigen::Vector3i::Constant(offset);
-            blade.triangles.push_back(face == 0 ? Eigen::Vector3i(t + o)
-                                                : Eigen::Vector3i(t[0], t[2], t[1]) + o);
-        }
+        AppendFaceTriangles(front, offset, face == 1, blade);
     }
     out.Append(blade);
 }
