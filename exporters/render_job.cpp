@@ -70,6 +70,16 @@ public:
         if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
     }
 
+    // A written frame's buffers for the next frame to render into (renderer::Renderer::Render's
+    // `reuse`), or none yet.
+    renderer::RenderedFrame TakeSpare() {
+        std::lock_guard lock(mutex_);
+        if (spare_.empty()) return {};
+        renderer::RenderedFrame spare = std::move(spare_.back());
+        spare_.pop_back();
+        return spare;
+    }
+
     bool Failed() {
         std::lock_guard lock(mutex_);
         return error_ != nullptr;
@@ -96,6 +106,8 @@ private:
                     std::lock_guard lock(mutex_);
                     times_->push_back(t);
                 }
+                std::lock_guard lock(mutex_);
+                if (spare_.size() < capacity_) spare_.push_back(std::move(item.second));
             } catch (...) {
                 std::lock_guard lock(mutex_);
                 if (!error_) error_ = std::current_exception();
@@ -111,6 +123,7 @@ private:
     std::deque<std::pair<scene::FrameDescription, renderer::RenderedFrame>> queue_;
     std::mutex mutex_;
     std::condition_variable not_empty_, not_full_;
+    std::vector<renderer::RenderedFrame> spare_;  // at most capacity_ (frames the sampler rendered take none)
     std::exception_ptr error_;
     bool closed_ = false;
     std::vector<std::thread> pool_;
@@ -165,6 +178,7 @@ RenderSummary RunRender(const RenderOptions& options) {
         const auto frames_start = std::chrono::steady_clock::now();
         const int writers = std::max(1, options.threads - 1);
         WriteQueue queue(writer, writers, static_cast<size_t>(writers) + 1, options.stage_times);
+        if (options.stage_times) options.stage_times->reserve(options.stage_times->size() + static_cast<size_t>(end - first));
         Progress own(end - first, Progress::StyleFor(options.quiet));
         Progress& progress = options.progress ? *options.progress : own;
         for (int64_t i = first; i < end && !queue.Failed(); ++i) {
@@ -183,7 +197,7 @@ RenderSummary RunRender(const RenderOptions& options) {
             }
             const auto sample_end = std::chrono::steady_clock::now();
             // With occlusion targets the sampler's last measurement is of the frame it returns.
-            renderer::RenderedFrame buffers = measured ? std::move(*measured) : renderer.Render(frame);
+            renderer::RenderedFrame buffers = measured ? std::move(*measured) : renderer.Render(frame, queue.TakeSpare());
             buffers.times.sample_ms = std::chrono::duration<double, std::milli>(sample_end - sample_start).count();
             for (const scene::Instance& inst : frame.instances) buffers.times.triangles += static_cast<int64_t>(inst.asset->mesh.TriangleCount());
             queue.Push(std::move(frame), std::move(buffers));

@@ -32,9 +32,9 @@ Renderer::Renderer(int threads)
 
 Renderer::~Renderer() = default;
 
-RenderedFrame Renderer::Render(const scene::FrameDescription& frame) {
+RenderedFrame Renderer::Render(const scene::FrameDescription& frame, RenderedFrame reuse) {
     BERRYSYNTH_CHECK(frame.camera.width > 0 && frame.camera.height > 0);
-    RenderedFrame out = HasDistortion(frame.camera) ? RenderThroughLens(frame) : RenderPinhole(frame);
+    RenderedFrame out = HasDistortion(frame.camera) ? RenderThroughLens(frame, std::move(reuse)) : RenderPinhole(frame, std::move(reuse));
     if (frame.stereo_depth) Timed(out.times.sensor_ms, [&] { out.depth_m = MeasureStereoDepth(frame); });
     if (frame.color_sensor) {
         Timed(out.times.sensor_ms, [&] { ApplyColorSensor(*frame.color_sensor, frame.camera, frame.seed, out.color_bgr); });
@@ -42,11 +42,11 @@ RenderedFrame Renderer::Render(const scene::FrameDescription& frame) {
     return out;
 }
 
-RenderedFrame Renderer::RenderPinhole(const scene::FrameDescription& frame) {
-    return DrawAndCast(frame, [&] { return ray_caster_->FruitSilhouettes(frame); });
+RenderedFrame Renderer::RenderPinhole(const scene::FrameDescription& frame, RenderedFrame reuse) {
+    return DrawAndCast(frame, [&] { return ray_caster_->FruitSilhouettes(frame); }, std::move(reuse));
 }
 
-RenderedFrame Renderer::RenderThroughLens(const scene::FrameDescription& frame) {
+RenderedFrame Renderer::RenderThroughLens(const scene::FrameDescription& frame, RenderedFrame reuse) {
     double lens_ms = 0;
     Timed(lens_ms, [&] {
         const auto same_lens = [](const scene::CameraIntrinsics& a, const scene::CameraIntrinsics& b) {
@@ -59,7 +59,7 @@ RenderedFrame Renderer::RenderThroughLens(const scene::FrameDescription& frame) 
     });
     scene::FrameDescription pinhole_frame = frame;
     pinhole_frame.camera = lens_->pinhole();
-    RenderedFrame pinhole = DrawAndCast(pinhole_frame, [&] { return lens_->FruitSilhouettes(*ray_caster_, pinhole_frame); });
+    RenderedFrame pinhole = DrawAndCast(pinhole_frame, [&] { return lens_->FruitSilhouettes(*ray_caster_, pinhole_frame); }, std::move(reuse));
     RenderedFrame out;
     Timed(lens_ms, [&] { out = lens_->Apply(pinhole); });
     out.silhouettes = std::move(pinhole.silhouettes);
@@ -69,8 +69,10 @@ RenderedFrame Renderer::RenderThroughLens(const scene::FrameDescription& frame) 
 }
 
 RenderedFrame Renderer::DrawAndCast(const scene::FrameDescription& frame,
-                                    const std::function<std::vector<Silhouette>()>& silhouettes) {
-    RenderedFrame out;
+                                    const std::function<std::vector<Silhouette>()>& silhouettes, RenderedFrame reuse) {
+    RenderedFrame out = std::move(reuse);
+    out.silhouettes.clear();
+    out.times = {};
     StageTimes& t = out.times;
     // The ray cast runs beside the raster: llvmpipe shades on its own threads but transforms and
     // bins every triangle on this one, and the cast fills the core that leaves idle.

@@ -27,16 +27,18 @@ public:
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
-    // Not thread-safe: one Renderer per thread (it owns a GL context).
-    RenderedFrame Render(const scene::FrameDescription& frame);
+    // Not thread-safe: one Renderer per thread (it owns a GL context). `reuse`: an earlier
+    // frame's buffers, done with, whose images the raster and the ray cast fill again when their
+    // sizes match (a run then allocates no large image per frame).
+    RenderedFrame Render(const scene::FrameDescription& frame, RenderedFrame reuse = {});
 
 private:
-    RenderedFrame RenderPinhole(const scene::FrameDescription& frame);
-    RenderedFrame RenderThroughLens(const scene::FrameDescription& frame);
+    RenderedFrame RenderPinhole(const scene::FrameDescription& frame, RenderedFrame reuse);
+    RenderedFrame RenderThroughLens(const scene::FrameDescription& frame, RenderedFrame reuse);
     // Raster and ray cast of a pinhole frame at once (the cast on a second thread), then
     // `silhouettes` (when given) on the cast's thread.
     RenderedFrame DrawAndCast(const scene::FrameDescription& frame,
-                              const std::function<std::vector<Silhouette>()>& silhouettes);
+                              const std::function<std::vector<Silhouette>()>& silhouettes, RenderedFrame reuse = {});
     // The depth image of a frame with stereo_depth: on the colour grid, or the depth stream's.
     cv::Mat MeasureStereoDepth(const scene::FrameDescription& frame);
 
