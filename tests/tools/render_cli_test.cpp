@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "tests/test_paths.h"
 #include "tests/tools/cli.h"
@@ -59,6 +61,23 @@ TEST(RenderCliTest, BadSpecExitsTwoAndWritesNothing) {
     EXPECT_EQ(r.output.rfind((dir / "bad.yaml").string() + ":", 0), 0u) << r.output;
     EXPECT_NE(r.output.find("unknown key 'fovv' in the spec"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(RenderCliTest, WritesNothingOutsideItsOutputFolder) {
+    const fs::path dir = ScratchDir();
+    const fs::path out = dir / "out", tmp = dir / "tmp";
+    fs::create_directories(tmp);
+    const CommandResult r = RunBerrysynth("render scenes/demo.yaml -o '" + out.string() + "' -n 2 -q --format coco,bop");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    // The same with TMPDIR pointing into the scratch folder: it is left as empty as it was found.
+    const CommandResult again = RunShell("cd '" + SourceDir().string() + "' && TMPDIR='" + tmp.string() + "' '" + BerrysynthBinary().string() +
+                                         "' render scenes/demo.yaml -o '" + out.string() + "' -n 2 -q --format coco,bop --force");
+    ASSERT_EQ(again.exit_code, 0) << again.output;
+    std::vector<std::string> beside_out;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir)) beside_out.push_back(e.path().filename().string());
+    std::sort(beside_out.begin(), beside_out.end());
+    EXPECT_EQ(beside_out, (std::vector<std::string>{"out", "tmp"}));
+    EXPECT_TRUE(fs::is_empty(tmp));
 }
 
 TEST(RenderCliTest, UsageErrorsExitOne) {
