@@ -213,17 +213,21 @@ void CheckPly(const std::filesystem::path& path, const std::string& where) {
         }
         elements.back().properties.push_back(p);
     }
+    // assimp reads more header after an end_header line that holds more ("end_headermd5version"),
+    // and past the file's end (tools/fuzz).
+    size_t at = header_end + std::string_view("\nend_header").size();
+    if (file.compare(at, 2, "\r\n") == 0) at += 2;
+    else if (file.compare(at, 1, "\n") == 0) at += 1;
+    else bad("has more than 'end_header' on its end_header line");
     // A binary PLY without vertices sends assimp 5.2 past the end of the file too (tools/fuzz).
     if (std::none_of(elements.begin(), elements.end(), [](const PlyElement& e) { return e.name == "vertex" && e.count > 0; })) {
         bad("declares no vertices (no 'element vertex N' line with N > 0)");
     }
     // ASCII is parsed with checks; assimp takes a mangled format word ("binary_little\x1fendian")
     // for binary, so anything else is walked, little-endian if it says so.
-    size_t at = header_end + std::string_view("\nend_header").size();
     if (format.rfind("ascii", 0) == 0) {
         // One line per element, a number per value, a list's length before its items.
         std::istringstream body(file.substr(at));
-        std::getline(body, line);  // the rest of the end_header line
         for (const PlyElement& e : elements) {
             for (uint64_t k = 0; k < e.count; ++k) {
                 do {
@@ -242,8 +246,6 @@ void CheckPly(const std::filesystem::path& path, const std::string& where) {
         return;
     }
     const bool little = format.find("little") != std::string::npos;
-    if (file.compare(at, 2, "\r\n") == 0) at += 2;
-    else if (file.compare(at, 1, "\n") == 0) at += 1;
     for (const PlyElement& e : elements) {
         size_t least = 0;  // bytes of one element with empty lists
         for (const PlyProperty& p : e.properties) least += p.count_size ? p.count_size : p.size;

@@ -421,6 +421,17 @@ TEST(MeshLoaderTest, TruncatedOrEmptyBinaryPlyIsBadInputNotACrash) {
     EXPECT_NE(LoadError(dir / "no_vertices.ply").find("declares no vertices (no 'element vertex N' line with N > 0); re-export it"), std::string::npos);
 }
 
+// Found by tools/fuzz (mesh target): an end_header line that runs on ("end_headermd5version")
+// made assimp 5.2 read on as header and crash (SEGV); the finding is the fixture.
+TEST(MeshLoaderTest, PlyEndHeaderLineHoldingMoreIsBadInputNotACrash) {
+    EXPECT_NE(LoadError(Fixture("end_header_run_on.ply")).find("has more than 'end_header' on its end_header line; re-export it"), std::string::npos);
+    const std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                            "element face 1\nproperty list uchar int vertex_indices\nend_header\r\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    const fs::path path = testing::ScratchDir() / "crlf_end_header.ply";
+    testing::Spit(path, ply);
+    EXPECT_EQ(LoadError(path), "");
+}
+
 // Found by tools/fuzz (mesh target): ASCII PLYs with a stray header line, or data lines that do
 // not hold their element's values, sent assimp 5.2 into an endless loop.
 TEST(MeshLoaderTest, MalformedAsciiPlyIsBadInputNotAHang) {

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -17,8 +18,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (size == 0) return 0;
     // The formats docs/scene-spec.md promises; assimp reads the file by its extension.
     static const char* const kExtensions[] = {".obj", ".ply", ".stl", ".off", ".dae", ".gltf", ".glb", ".fbx"};
-    const std::filesystem::path path = std::filesystem::temp_directory_path() /
-        ("berrysynth_mesh_fuzz_" + std::to_string(getpid()) + kExtensions[data[0] % std::size(kExtensions)]);
+    // The process id padded to a fixed width: a path whose length varied from run to run would
+    // change the code assimp runs on it, and so what the fuzzer explores from a fixed seed.
+    char name[64];
+    std::snprintf(name, sizeof name, "berrysynth_mesh_fuzz_%010d%s", static_cast<int>(getpid()), kExtensions[data[0] % std::size(kExtensions)]);
+    const std::filesystem::path path = std::filesystem::temp_directory_path() / name;
     {
         std::ofstream out(path, std::ios::binary | std::ios::trunc);
         out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
