@@ -294,7 +294,11 @@ namespace berrysynth::scene {
 
 MeshFile LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
     const std::string where = named_at.ToString() + ": mesh '" + path.string() + "'";
-    if (path.extension() == ".ply" || path.extension() == ".PLY") CheckPly(path, where);
+    // assimp reads a file that starts with PLY's magic as PLY whatever its extension, when the
+    // extension's reader refuses it (tools/fuzz: a .glb holding a PLY without end_header hung).
+    char magic[3] = {};
+    std::ifstream(path, std::ios::binary).read(magic, sizeof magic);
+    if (path.extension() == ".ply" || path.extension() == ".PLY" || std::string_view(magic, sizeof magic) == "ply") CheckPly(path, where);
     Assimp::Importer importer;
     // PreTransformVertices flattens the node hierarchy with its transforms; points and lines
     // are dropped by SortByPType + the ignore flags.

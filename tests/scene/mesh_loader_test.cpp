@@ -432,6 +432,12 @@ TEST(MeshLoaderTest, PlyEndHeaderLineHoldingMoreIsBadInputNotACrash) {
     EXPECT_EQ(LoadError(path), "");
 }
 
+// Found by tools/fuzz (mesh target): a PLY without end_header under the name .glb; the glTF
+// reader refused it, assimp then read it as PLY by its magic and hung. The finding is the fixture.
+TEST(MeshLoaderTest, PlyUnderAnotherExtensionIsCheckedAsPly) {
+    EXPECT_NE(LoadError(Fixture("ply_in_glb_no_end_header.glb")).find("is not a PLY file (no 'ply' line first or no 'end_header' line)"), std::string::npos);
+}
+
 // Found by tools/fuzz (mesh target): ASCII PLYs with a stray header line, or data lines that do
 // not hold their element's values, sent assimp 5.2 into an endless loop.
 TEST(MeshLoaderTest, MalformedAsciiPlyIsBadInputNotAHang) {
