@@ -34,7 +34,7 @@ Renderer::~Renderer() = default;
 
 RenderedFrame Renderer::Render(const scene::FrameDescription& frame, RenderedFrame reuse) {
     BERRYSYNTH_CHECK(frame.camera.width > 0 && frame.camera.height > 0);
-    RenderedFrame out = HasDistortion(frame.camera) ? RenderThroughLens(frame, std::move(reuse)) : RenderPinhole(frame, std::move(reuse));
+    RenderedFrame out = HasDistortion(frame.camera) ? RenderThroughLens(frame) : RenderPinhole(frame, std::move(reuse));
     if (frame.stereo_depth) Timed(out.times.sensor_ms, [&] { out.depth_m = MeasureStereoDepth(frame); });
     if (frame.color_sensor) {
         Timed(out.times.sensor_ms, [&] { ApplyColorSensor(*frame.color_sensor, frame.camera, frame.seed, out.color_bgr); });
@@ -46,7 +46,7 @@ RenderedFrame Renderer::RenderPinhole(const scene::FrameDescription& frame, Rend
     return DrawAndCast(frame, [&] { return ray_caster_->FruitSilhouettes(frame); }, std::move(reuse));
 }
 
-RenderedFrame Renderer::RenderThroughLens(const scene::FrameDescription& frame, RenderedFrame reuse) {
+RenderedFrame Renderer::RenderThroughLens(const scene::FrameDescription& frame) {
     double lens_ms = 0;
     Timed(lens_ms, [&] {
         const auto same_lens = [](const scene::CameraIntrinsics& a, const scene::CameraIntrinsics& b) {
@@ -59,7 +59,7 @@ RenderedFrame Renderer::RenderThroughLens(const scene::FrameDescription& frame, 
     });
     scene::FrameDescription pinhole_frame = frame;
     pinhole_frame.camera = lens_->pinhole();
-    RenderedFrame pinhole = DrawAndCast(pinhole_frame, [&] { return lens_->FruitSilhouettes(*ray_caster_, pinhole_frame); }, std::move(reuse));
+    RenderedFrame pinhole = DrawAndCast(pinhole_frame, [&] { return lens_->FruitSilhouettes(*ray_caster_, pinhole_frame); });
     RenderedFrame out;
     Timed(lens_ms, [&] { out = lens_->Apply(pinhole); });
     out.silhouettes = std::move(pinhole.silhouettes);

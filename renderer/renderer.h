@@ -29,12 +29,13 @@ public:
 
     // Not thread-safe: one Renderer per thread (it owns a GL context). `reuse`: an earlier
     // frame's buffers, done with, whose images the raster and the ray cast fill again when their
-    // sizes match (a run then allocates no large image per frame).
+    // sizes match. Only pinhole frames use them: a distorted camera's images come out of the
+    // resampler, and stereo depth is measured into a new image.
     RenderedFrame Render(const scene::FrameDescription& frame, RenderedFrame reuse = {});
 
 private:
     RenderedFrame RenderPinhole(const scene::FrameDescription& frame, RenderedFrame reuse);
-    RenderedFrame RenderThroughLens(const scene::FrameDescription& frame, RenderedFrame reuse);
+    RenderedFrame RenderThroughLens(const scene::FrameDescription& frame);
     // Raster and ray cast of a pinhole frame at once (the cast on a second thread), then
     // `silhouettes` (when given) on the cast's thread.
     RenderedFrame DrawAndCast(const scene::FrameDescription& frame,

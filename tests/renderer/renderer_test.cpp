@@ -96,6 +96,26 @@ TEST(RendererTest, RasterAndRayCastAgree) {
     EXPECT_GE(a.coverage_fraction, 0.999);
 }
 
+// A written frame handed back as `reuse` is filled again in place (no large image allocated per
+// frame in a run), and the frame is the same as one rendered into fresh buffers.
+TEST(RendererTest, ReusedBuffersAreFilledInPlaceWithTheSameFrame) {
+    Renderer renderer(2);
+    scene::FrameDescription frame = AxisFrame(160, 120, 150);
+    frame.instances.push_back(At(SphereAsset(0.05, 12, 16, 1), Eigen::Vector3d(0.01, 0, 0.5), 1, Eigen::Matrix3d::Identity()));
+    const RenderedFrame fresh = renderer.Render(frame);
+    RenderedFrame spare = renderer.Render(AxisFrame(160, 120, 150));  // an earlier frame: nothing in view
+    const std::vector<const uchar*> memory = {spare.color_bgr.data, spare.depth_m.data, spare.instance_ids.data, spare.raster_depth_m.data};
+    const RenderedFrame reused = renderer.Render(frame, std::move(spare));
+    EXPECT_EQ((std::vector<const uchar*>{reused.color_bgr.data, reused.depth_m.data, reused.instance_ids.data, reused.raster_depth_m.data}), memory);
+    for (const auto& [a, b] : {std::pair(&fresh.color_bgr, &reused.color_bgr), std::pair(&fresh.depth_m, &reused.depth_m),
+                               std::pair(&fresh.instance_ids, &reused.instance_ids), std::pair(&fresh.raster_depth_m, &reused.raster_depth_m)}) {
+        EXPECT_EQ(cv::norm(*a, *b, cv::NORM_INF), 0.0);
+    }
+    EXPECT_GT(cv::countNonZero(reused.instance_ids), 500);
+    ASSERT_EQ(reused.silhouettes.size(), 1u);
+    EXPECT_EQ(reused.silhouettes[0].pixel_count, fresh.silhouettes[0].pixel_count);
+}
+
 // The mask of one card leaf seen from above covers 45-80 % of what its cards cover when made
 // opaque (textures removed), as the outlines fill their tiles (PlantTest in tests/scene): the
 // instance map holds leaflets, not cards. The two passes agree on it.
