@@ -18,8 +18,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (size == 0) return 0;
     // The formats docs/scene-spec.md promises; assimp reads the file by its extension.
     static const char* const kExtensions[] = {".obj", ".ply", ".stl", ".off", ".dae", ".gltf", ".glb", ".fbx"};
-    // The process id padded to a fixed width: a path whose length varied from run to run would
-    // change the code assimp runs on it, and so what the fuzzer explores from a fixed seed.
+    // The process id padded to a fixed width, so that the path's length does not vary between
+    // runs (its length can change what assimp runs, and so what a fixed seed explores; two fresh
+    // runs in one checkout then kept identical corpora, runs in another checkout still differ).
     char name[64];
     std::snprintf(name, sizeof name, "berrysynth_mesh_fuzz_%010d%s", static_cast<int>(getpid()), kExtensions[data[0] % std::size(kExtensions)]);
     const std::filesystem::path path = std::filesystem::temp_directory_path() / name;
