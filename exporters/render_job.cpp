@@ -166,7 +166,7 @@ RenderSummary RunRender(const RenderOptions& options) {
     std::optional<scene::FrameDescription> first_frame;
     std::optional<renderer::RenderedFrame> first_buffers;
     if (first < end) {
-        scene::GenerateVariants(spec, assets, options.threads);
+        renderer.Prepare(scene::GenerateVariants(spec, assets, options.threads));
         first_frame = scene::SampleFrame(spec, assets, first, Visibility(renderer, first_buffers));
     }
     RunManifest manifest{Sha256Hex(resolved), spec.seed, first, end - first, DateCreated(), options.bop};

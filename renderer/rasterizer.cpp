@@ -74,7 +74,7 @@ namespace {
     X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)                                        \
     X(PFNGLNAMEDRENDERBUFFERSTORAGEPROC, NamedRenderbufferStorage)                              \
     X(PFNGLNAMEDFRAMEBUFFERRENDERBUFFERPROC, NamedFramebufferRenderbuffer)                      \
-    X(PFNGLNAMEDFRAMEBUFFERDRAWBUFFERSPROC, NamedFramebufferDrawBuffers)                        \
+    X(PFNGLCLEARNAMEDFRAMEBUFFERUIVPROC, ClearNamedFramebufferuiv)                              \
     X(PFNGLNAMEDFRAMEBUFFERREADBUFFERPROC, NamedFramebufferReadBuffer)                          \
     X(PFNGLCHECKNAMEDFRAMEBUFFERSTATUSPROC, CheckNamedFramebufferStatus)                        \
     X(PFNGLCLEARNAMEDFRAMEBUFFERFVPROC, ClearNamedFramebufferfv)                                \
@@ -162,9 +162,11 @@ const char* kGeometryFragmentShader = R"(#version 450 core
 in vec3 p_cam;
 in vec3 n_cam;
 in vec3 albedo;
-layout(location = 0) out vec4 out_albedo;  // linear RGB albedo, specular reflectance at normal incidence
-layout(location = 1) out vec4 out_normal;  // unit normal facing the camera, roughness
-layout(location = 2) out float out_depth;
+// One integer target (llvmpipe converts and stores each float target separately, and that took
+// more of the foliage frame than the packing): x the z-depth's bits (0: nothing drawn), y and z
+// the linear RGB albedo and the specular reflectance at normal incidence as half floats, w the
+// unit normal facing the camera (octahedral, 12 bits a coordinate) and the roughness (8 bits).
+layout(location = 0) out uvec4 out_gbuffer;
 uniform float roughness;
 uniform float specular;
 )" BERRYSYNTH_TEXEL_GLSL R"(
@@ -179,9 +181,11 @@ void main() {
 #endif
     vec3 n = normalize(n_cam);
     if (dot(n, p_cam) > 0.0) n = -n;  // thin surfaces (sepals, leaves) are lit from either side
-    out_albedo = vec4(base, specular);
-    out_normal = vec4(n, roughness);
-    out_depth = p_cam.z;
+    n /= abs(n.x) + abs(n.y) + abs(n.z);
+    vec2 o = n.z >= 0.0 ? n.xy : (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+    uvec2 q = uvec2(round((o * 0.5 + 0.5) * 4095.0));
+    out_gbuffer = uvec4(floatBitsToUint(p_cam.z), packHalf2x16(base.rg), packHalf2x16(vec2(base.b, specular)),
+                        q.x | (q.y << 12) | (uint(round(clamp(roughness, 0.0, 1.0) * 255.0)) << 24));
 }
 )";
 
@@ -198,9 +202,7 @@ const char* kLightingFragmentShader = R"(#version 450 core
 layout(location = 0) out vec4 out_color;
 const int kMaxLights = 8;
 const float kPi = 3.14159265;
-uniform sampler2D albedo_specular;
-uniform sampler2D normal_roughness;
-uniform sampler2D depth;
+uniform usampler2D gbuffer;  // as the geometry pass packs it
 uniform vec4 intrinsics;  // fx, fy, cx, cy
 uniform int light_count;
 uniform vec4 light_vector[kMaxLights];  // xyz: direction the light travels (w = 0) or position (w = 1)
@@ -229,19 +231,23 @@ float Lit(int i, vec3 p, vec3 n) {
 }
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
-    float z = texelFetch(depth, px, 0).r;
+    uvec4 g = texelFetch(gbuffer, px, 0);
+    float z = uintBitsToFloat(g.x);
     if (z <= 0.0) {
         out_color = vec4(0.0);
         return;
     }
     // Pixel (u, v) is drawn at window coordinates (u + 0.5, v + 0.5).
     vec3 p_cam = z * vec3((vec2(px) - intrinsics.zw) / intrinsics.xy, 1.0);
-    vec4 as = texelFetch(albedo_specular, px, 0);
-    vec4 nr = texelFetch(normal_roughness, px, 0);
-    vec3 albedo = as.rgb;
-    float specular = as.a;
-    vec3 n = normalize(nr.xyz);
-    float roughness = nr.w;
+    vec2 bs = unpackHalf2x16(g.z);
+    vec3 albedo = vec3(unpackHalf2x16(g.y), bs.x);
+    float specular = bs.y;
+    vec2 o = vec2(uvec2(g.w, g.w >> 12) & 4095u) / 4095.0 * 2.0 - 1.0;
+    vec3 n = vec3(o, 1.0 - abs(o.x) - abs(o.y));
+    float fold = max(-n.z, 0.0);
+    n.xy += vec2(n.x >= 0.0 ? -fold : fold, n.y >= 0.0 ? -fold : fold);
+    n = normalize(n);
+    float roughness = float(g.w >> 24) / 255.0;
     vec3 v = normalize(-p_cam);
     float hemi = 0.5 + 0.5 * dot(n, up_cam);
     vec3 c = albedo * mix(ambient_ground, ambient_sky, hemi);
@@ -410,11 +416,11 @@ struct Rasterizer::Impl {
     GLuint lighting_program = 0;
     GLuint shadow_program[2] = {};
     GLuint empty_vao = 0;  // the lighting pass's triangle has no vertex data
-    // The geometry pass draws into the G-buffer textures (albedo_specular, normal_roughness, z)
-    // and a depth buffer; the lighting pass reads them and draws the colour.
+    // The geometry pass draws into the G-buffer texture (kGeometryFragmentShader) and a depth
+    // buffer; the lighting pass reads it and draws the colour.
     GLuint geometry_fbo = 0;
     GLuint lighting_fbo = 0;
-    GLuint gbuffer[3] = {};
+    GLuint gbuffer = 0;
     GLuint renderbuffers[2] = {};  // depth, colour
     GLuint shadow_fbo = 0;
     GLuint shadow_maps = 0;  // GL_TEXTURE_2D_ARRAY of depth, one layer per shadowed light
@@ -500,17 +506,18 @@ struct Rasterizer::Impl {
     void Resize(int w, int h) {
         if (w == width && h == height) return;
         if (geometry_fbo) ReleaseFramebuffers();
-        gl.CreateTextures(GL_TEXTURE_2D, 3, gbuffer);
-        const GLenum formats[3] = {GL_RGBA16F, GL_RGBA16F, GL_R32F};
-        for (int i = 0; i < 3; ++i) gl.TextureStorage2D(gbuffer[i], 1, formats[i], w, h);
+        gl.CreateTextures(GL_TEXTURE_2D, 1, &gbuffer);
+        gl.TextureStorage2D(gbuffer, 1, GL_RGBA32UI, w, h);
+        // Integer textures are incomplete with the default (linear) filters.
+        gl.TextureParameteri(gbuffer, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        gl.TextureParameteri(gbuffer, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
         gl.CreateRenderbuffers(2, renderbuffers);
         gl.NamedRenderbufferStorage(renderbuffers[0], GL_DEPTH_COMPONENT32F, w, h);
         gl.NamedRenderbufferStorage(renderbuffers[1], GL_RGBA8, w, h);
         gl.CreateFramebuffers(1, &geometry_fbo);
-        for (int i = 0; i < 3; ++i) gl.NamedFramebufferTexture(geometry_fbo, GL_COLOR_ATTACHMENT0 + i, gbuffer[i], 0);
+        gl.NamedFramebufferTexture(geometry_fbo, GL_COLOR_ATTACHMENT0, gbuffer, 0);
         gl.NamedFramebufferRenderbuffer(geometry_fbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, renderbuffers[0]);
-        const GLenum draw[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
-        gl.NamedFramebufferDrawBuffers(geometry_fbo, 3, draw);
+        gl.NamedFramebufferDrawBuffer(geometry_fbo, GL_COLOR_ATTACHMENT0);
         gl.CreateFramebuffers(1, &lighting_fbo);
         gl.NamedFramebufferRenderbuffer(lighting_fbo, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, renderbuffers[1]);
         for (GLuint fb : {geometry_fbo, lighting_fbo}) {
@@ -526,7 +533,7 @@ struct Rasterizer::Impl {
     void ReleaseFramebuffers() {
         const GLuint fbos[] = {geometry_fbo, lighting_fbo};
         gl.DeleteFramebuffers(2, fbos);
-        gl.DeleteTextures(3, gbuffer);
+        gl.DeleteTextures(1, &gbuffer);
         gl.DeleteRenderbuffers(2, renderbuffers);
     }
 
@@ -607,6 +614,11 @@ Rasterizer::~Rasterizer() {
         gl.DeleteProgram(impl_->shadow_program[alpha]);
     }
     gl.DeleteProgram(impl_->lighting_program);
+}
+
+void Rasterizer::Prepare(const scene::Asset& asset) {
+    impl_->context.MakeCurrent();
+    impl_->Upload(asset);
 }
 
 void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, cv::Mat& depth_m) {
@@ -715,10 +727,10 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
     clip_from_camera(2, 3) = -2 * kFarM * kNearM / (kFarM - kNearM);
     clip_from_camera(3, 2) = 1;
 
-    const float zero[4] = {0, 0, 0, 0};
+    const GLuint zero[4] = {0, 0, 0, 0};
     const float far_depth = 1.0f;
     // Albedo and normals are read only where z says something was drawn.
-    gl.ClearNamedFramebufferfv(r.geometry_fbo, GL_COLOR, 2, zero);
+    gl.ClearNamedFramebufferuiv(r.geometry_fbo, GL_COLOR, 0, zero);
     gl.ClearNamedFramebufferfv(r.geometry_fbo, GL_DEPTH, 0, &far_depth);
 
     // Nearest first, so that the depth test rejects hidden fragments before they are written;
@@ -765,11 +777,8 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
     gl.Disable(GL_DEPTH_TEST);
     gl.UseProgram(r.lighting_program);
     const auto loc = [&](const char* name) { return gl.GetUniformLocation(r.lighting_program, name); };
-    const char* gbuffer_names[3] = {"albedo_specular", "normal_roughness", "depth"};
-    for (int i = 0; i < 3; ++i) {
-        gl.BindTextureUnit(1 + i, r.gbuffer[i]);
-        gl.Uniform1i(loc(gbuffer_names[i]), 1 + i);
-    }
+    gl.BindTextureUnit(1, r.gbuffer);
+    gl.Uniform1i(loc("gbuffer"), 1);
     const float intrinsics[4] = {static_cast<float>(k.fx), static_cast<float>(k.fy), static_cast<float>(k.cx), static_cast<float>(k.cy)};
     gl.Uniform4fv(loc("intrinsics"), 1, intrinsics);
     const Eigen::Vector3f up_cam = (camera_from_world.linear() * Eigen::Vector3d::UnitZ()).cast<float>();
@@ -823,8 +832,8 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
     gl.ReadPixels(0, 0, k.width, k.height, GL_RGBA, GL_UNSIGNED_BYTE, r.rgba.data);
     depth_m.create(k.height, k.width, CV_32F);
     gl.BindFramebuffer(GL_FRAMEBUFFER, r.geometry_fbo);
-    gl.NamedFramebufferReadBuffer(r.geometry_fbo, GL_COLOR_ATTACHMENT2);
-    gl.ReadPixels(0, 0, k.width, k.height, GL_RED, GL_FLOAT, depth_m.data);
+    gl.NamedFramebufferReadBuffer(r.geometry_fbo, GL_COLOR_ATTACHMENT0);
+    gl.ReadPixels(0, 0, k.width, k.height, GL_RED_INTEGER, GL_UNSIGNED_INT, depth_m.data);  // the float's bits
     r.CheckGl("read back");
     color_bgr.create(k.height, k.width, CV_8UC3);
     // Background pixels (depth 0) get the sky colour or the backdrop picture, through the

@@ -21,6 +21,8 @@ public:
     // Fills color_bgr (CV_8UC3) and depth_m (CV_32F, 0 where nothing was drawn), reusing their
     // storage when the size is unchanged.
     void Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, cv::Mat& depth_m);
+    // Uploads the asset's mesh now rather than at the first frame that draws it.
+    void Prepare(const scene::Asset& asset);
 
 private:
     struct Impl;

@@ -159,6 +159,8 @@ RayCaster::~RayCaster() {
     if (impl_->top) rtcReleaseScene(impl_->top);
 }
 
+void RayCaster::Prepare(const scene::Asset& asset) { impl_->AssetScene(asset); }
+
 double RayCaster::last_build_ms() const { return impl_->last_build_ms; }
 
 void RayCaster::Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m) {

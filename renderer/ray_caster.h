@@ -21,6 +21,8 @@ public:
 
     // Fills instance_ids (CV_16U) and depth_m (CV_32F) for the frame's pinhole camera.
     void Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m);
+    // Builds the asset's BVH now rather than at the first frame that casts it.
+    void Prepare(const scene::Asset& asset);
     // The unoccluded silhouette of each fruit instance of the last Cast() frame, in order.
     std::vector<Silhouette> FruitSilhouettes(const scene::FrameDescription& frame);
     // Milliseconds the last Cast() spent building BVHs (new assets' and the top level).

@@ -42,6 +42,14 @@ RenderedFrame Renderer::Render(const scene::FrameDescription& frame, RenderedFra
     return out;
 }
 
+void Renderer::Prepare(const std::vector<std::shared_ptr<const scene::Asset>>& assets) {
+    std::future<void> build = std::async(std::launch::async, [&] {
+        for (const auto& a : assets) ray_caster_->Prepare(*a);
+    });
+    for (const auto& a : assets) rasterizer_->Prepare(*a);
+    build.get();
+}
+
 RenderedFrame Renderer::RenderPinhole(const scene::FrameDescription& frame, RenderedFrame reuse) {
     return DrawAndCast(frame, [&] { return ray_caster_->FruitSilhouettes(frame); }, std::move(reuse));
 }

@@ -9,6 +9,7 @@
 
 #include <functional>
 #include <memory>
+#include <vector>
 
 #include "renderer/rendered_frame.h"
 #include "scene/frame.h"
@@ -32,6 +33,9 @@ public:
     // sizes match. Only pinhole frames use them: a distorted camera's images come out of the
     // resampler, and stereo depth is measured into a new image.
     RenderedFrame Render(const scene::FrameDescription& frame, RenderedFrame reuse = {});
+    // Uploads the meshes and builds the BVHs of assets that frames will draw (a run's variants),
+    // so that this one-off work is done before the first frame instead of in the first frames.
+    void Prepare(const std::vector<std::shared_ptr<const scene::Asset>>& assets);
 
 private:
     RenderedFrame RenderPinhole(const scene::FrameDescription& frame, RenderedFrame reuse);

@@ -372,20 +372,31 @@ bool NeedsVisibility(const SceneSpec& spec) {
     return std::any_of(spec.fruit.begin(), spec.fruit.end(), [](const FruitSpec& f) { return f.occlusion.has_value(); });
 }
 
-void GenerateVariants(const SceneSpec& spec, const AssetLibrary& assets, int threads) {
-    std::vector<std::function<void()>> jobs;
+std::vector<std::shared_ptr<const Asset>> GenerateVariants(const SceneSpec& spec, const AssetLibrary& assets, int threads) {
+    // Each job fills its own slot, so the result's order does not depend on the threads.
+    std::vector<std::function<std::vector<std::shared_ptr<const Asset>>()>> jobs;
     for (size_t g = 0; g < spec.fruit.size(); ++g) {
         const auto& p = spec.fruit[g].procedural;
         for (int v = 0; p && v < p->variants; ++v) {
-            jobs.push_back([&, g, v] { assets.Procedural(Variant<StrawberryParams>(*p, spec.seed, g, v, SampleBerry)); });
+            jobs.push_back([&, g, v] {
+                const ProceduralFruit f = assets.Procedural(Variant<StrawberryParams>(*p, spec.seed, g, v, SampleBerry));
+                std::vector<std::shared_ptr<const Asset>> made{f.fruit};
+                if (f.peduncle) made.push_back(f.peduncle);
+                return made;
+            });
         }
+        if (assets.MeshFruit(g)) jobs.push_back([&, g] { return std::vector<std::shared_ptr<const Asset>>{assets.MeshFruit(g)}; });
     }
     for (size_t g = 0; g < spec.foliage.size(); ++g) {
         const FoliageSpec& f = spec.foliage[g];
         for (int v = 0; v < f.variants; ++v) {
-            jobs.push_back([&, g, v] { assets.Plant(Variant<PlantParams>(f, spec.seed, kPlantGroupTag + g, v, SamplePlant)); });
+            jobs.push_back([&, g, v] {
+                return std::vector<std::shared_ptr<const Asset>>{assets.Plant(Variant<PlantParams>(f, spec.seed, kPlantGroupTag + g, v, SamplePlant)).leaves};
+            });
         }
     }
+    if (assets.Ground()) jobs.push_back([&] { return std::vector<std::shared_ptr<const Asset>>{assets.Ground()}; });
+    std::vector<std::vector<std::shared_ptr<const Asset>>> made(jobs.size());
     std::atomic<size_t> next{0};
     std::exception_ptr error;
     std::mutex error_mutex;
@@ -394,7 +405,7 @@ void GenerateVariants(const SceneSpec& spec, const AssetLibrary& assets, int thr
         pool.emplace_back([&] {
             for (size_t j; (j = next++) < jobs.size();) {
                 try {
-                    jobs[j]();
+                    made[j] = jobs[j]();
                 } catch (...) {
                     std::lock_guard lock(error_mutex);
                     if (!error) error = std::current_exception();
@@ -404,6 +415,9 @@ void GenerateVariants(const SceneSpec& spec, const AssetLibrary& assets, int thr
     }
     for (std::thread& t : pool) t.join();
     if (error) std::rethrow_exception(error);
+    std::vector<std::shared_ptr<const Asset>> out;
+    for (auto& m : made) out.insert(out.end(), m.begin(), m.end());
+    return out;
 }
 
 }  // namespace berrysynth::scene

@@ -25,6 +25,8 @@ bool NeedsVisibility(const SceneSpec& spec);
 
 // Generates every variant of the spec's procedural groups (`variants: N`) into the library's
 // cache on `threads` threads, so that frames find them ready. Frames are the same without it.
-void GenerateVariants(const SceneSpec& spec, const AssetLibrary& assets, int threads);
+// Returns them with the spec's other fixed assets (mesh fruit, the ground): what
+// renderer::Renderer::Prepare can build before the first frame.
+std::vector<std::shared_ptr<const Asset>> GenerateVariants(const SceneSpec& spec, const AssetLibrary& assets, int threads);
 
 }  // namespace berrysynth::scene

@@ -116,6 +116,23 @@ TEST(RendererTest, ReusedBuffersAreFilledInPlaceWithTheSameFrame) {
     EXPECT_EQ(reused.silhouettes[0].pixel_count, fresh.silhouettes[0].pixel_count);
 }
 
+// Prepared assets (meshes uploaded, BVHs built before the first frame) render the same frame as
+// assets built when a frame first draws them.
+TEST(RendererTest, PreparedAssetsRenderTheSameFrame) {
+    scene::FrameDescription frame = AxisFrame(160, 120, 150);
+    const std::shared_ptr<const scene::Asset> sphere = SphereAsset(0.05, 24, 32, 1);
+    frame.instances.push_back(At(sphere, Eigen::Vector3d(0.01, 0, 0.5), 1, Eigen::Matrix3d::Identity()));
+    Renderer lazy(2), prepared(2);
+    const RenderedFrame a = lazy.Render(frame);
+    prepared.Prepare({sphere});
+    const RenderedFrame b = prepared.Render(frame);
+    for (const auto& [x, y] : {std::pair(&a.color_bgr, &b.color_bgr), std::pair(&a.depth_m, &b.depth_m),
+                               std::pair(&a.instance_ids, &b.instance_ids), std::pair(&a.raster_depth_m, &b.raster_depth_m)}) {
+        EXPECT_EQ(cv::norm(*x, *y, cv::NORM_INF), 0.0);
+    }
+    EXPECT_GT(cv::countNonZero(b.instance_ids), 500);
+}
+
 // The mask of one card leaf seen from above covers 45-80 % of what its cards cover when made
 // opaque (textures removed), as the outlines fill their tiles (PlantTest in tests/scene): the
 // instance map holds leaflets, not cards. The two passes agree on it.

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <set>
 
 #include "tests/test_paths.h"
 
@@ -45,6 +46,21 @@ TEST(SamplerTest, BerriesOnPlantsHangOnRisingStalksClearOfTheLeaves) {
     }
 }
 
+// GenerateVariants returns every asset that frames of a spec with `variants` draw (so that the
+// renderer can build them all before the first frame), each once: the foliage bench's 40 berries
+// with their stalks, 8 plants and the ground.
+TEST(SamplerTest, VariantsAreEveryAssetTheFramesDraw) {
+    const SceneSpec spec = LoadSceneSpec(testing::SourceDir() / "scenes/bench/foliage.yaml");
+    const AssetLibrary assets(spec);
+    std::set<uint32_t> ids;
+    for (const auto& a : GenerateVariants(spec, assets, 2)) EXPECT_TRUE(ids.insert(a->id).second) << a->name;
+    EXPECT_EQ(ids.size(), 40u * 2 + 8 + 1);
+    for (int64_t frame_index = 0; frame_index < 5; ++frame_index) {
+        for (const Instance& inst : SampleFrame(spec, assets, frame_index).instances) {
+            EXPECT_TRUE(ids.count(inst.asset->id)) << "frame " << frame_index << ": " << inst.asset->name;
+        }
+    }
+}
 
 // The paper's protocol holds orientations out of training: no fruit of scenes/paper/train.yaml
 // points into its exclude regions (camera-frame azimuth/elevation, DATASET.md), and the test
