@@ -163,7 +163,7 @@ void RayCaster::Prepare(const scene::Asset& asset) { impl_->AssetScene(asset); }
 
 double RayCaster::last_build_ms() const { return impl_->last_build_ms; }
 
-void RayCaster::Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m) {
+void RayCaster::Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m, int threads) {
     Impl& r = *impl_;
     const auto build_start = std::chrono::steady_clock::now();
     r.blas.EndFrame();  // releases the BVHs that the previous frame did not use
@@ -187,7 +187,7 @@ void RayCaster::Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids
     const scene::CameraIntrinsics& k = frame.camera;
     instance_ids.create(k.height, k.width, CV_16U);
     depth_m.create(k.height, k.width, CV_32F);
-    ParallelRows(k.height, r.threads, [&](int y0, int y1) {
+    ParallelRows(k.height, threads > 0 ? threads : r.threads, [&](int y0, int y1) {
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
         context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;

@@ -19,8 +19,9 @@ public:
     RayCaster(const RayCaster&) = delete;
     RayCaster& operator=(const RayCaster&) = delete;
 
-    // Fills instance_ids (CV_16U) and depth_m (CV_32F) for the frame's pinhole camera.
-    void Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m);
+    // Fills instance_ids (CV_16U) and depth_m (CV_32F) for the frame's pinhole camera, on
+    // `threads` threads (0: the caster's own count).
+    void Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m, int threads = 0);
     // Builds the asset's BVH now rather than at the first frame that casts it.
     void Prepare(const scene::Asset& asset);
     // The unoccluded silhouette of each fruit instance of the last Cast() frame, in order.

@@ -25,8 +25,12 @@ void Timed(double& ms, F&& f) {
 
 }  // namespace
 
+// llvmpipe gets a shading thread more than the cores, and the ray cast beside it one thread
+// (DrawAndCast): the raster is the longer of the two, and the kernel shares the cores between
+// threads, not processes. Foliage bench -n 100, three alternating pairs: 14.8-15.0 -> 15.5-15.7
+// frames/s (2 threads); the single-berry and 720p benches did not change.
 Renderer::Renderer(int threads)
-    : context_(std::make_unique<GlContext>(threads)),
+    : context_(std::make_unique<GlContext>(threads + 1)),
       rasterizer_(std::make_unique<Rasterizer>(*context_)),
       ray_caster_(std::make_unique<RayCaster>(threads)) {}
 
@@ -85,7 +89,7 @@ RenderedFrame Renderer::DrawAndCast(const scene::FrameDescription& frame,
     // The ray cast runs beside the raster: llvmpipe shades on its own threads but transforms and
     // bins every triangle on this one, and the cast fills the core that leaves idle.
     std::future<void> cast = std::async(std::launch::async, [&] {
-        Timed(t.ray_cast_ms, [&] { ray_caster_->Cast(frame, out.instance_ids, out.depth_m); });
+        Timed(t.ray_cast_ms, [&] { ray_caster_->Cast(frame, out.instance_ids, out.depth_m, /*threads=*/1); });
         t.bvh_ms = ray_caster_->last_build_ms();
         t.ray_cast_ms -= t.bvh_ms;
         if (silhouettes) Timed(t.silhouettes_ms, [&] { out.silhouettes = silhouettes(); });
