@@ -2,7 +2,9 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstring>
+#include <vector>
 
 #include "scene/error.h"
 
@@ -14,11 +16,11 @@ void PutU32(std::string& out, uint32_t v) {
     out.append(bytes, 4);
 }
 
-void PutChunk(std::string& out, const char type[4], const std::string& data) {
-    PutU32(out, static_cast<uint32_t>(data.size()));
+void PutChunk(std::string& out, const char type[4], const char* data, size_t size) {
+    PutU32(out, static_cast<uint32_t>(size));
     const size_t start = out.size();
     out.append(type, 4);
-    out += data;
+    out.append(data, size);
     PutU32(out, static_cast<uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(out.data() + start), static_cast<uInt>(out.size() - start))));
 }
 
@@ -42,6 +44,20 @@ void FilterRow(const cv::Mat& image, int y, int bytes_per_pixel, unsigned char* 
     for (int i = n - 1; i >= bytes_per_pixel; --i) row[i] = static_cast<unsigned char>(row[i] - row[i - bytes_per_pixel]);
 }
 
+// zlib's state, the filtered row and the compressed bytes, kept per thread and reused: a frame's
+// three images otherwise allocated about 3 MB and freed it again, every frame.
+struct Deflater {
+    z_stream z{};
+    std::vector<unsigned char> row;
+    std::string idat;
+    Deflater() {
+        if (deflateInit2(&z, 1, Z_DEFLATED, 15, 8, Z_RLE) != Z_OK) ThrowIo("zlib: cannot start deflate");
+    }
+    ~Deflater() { deflateEnd(&z); }
+    Deflater(const Deflater&) = delete;
+    Deflater& operator=(const Deflater&) = delete;
+};
+
 }  // namespace
 
 std::string EncodePng(const cv::Mat& image) {
@@ -55,29 +71,26 @@ std::string EncodePng(const cv::Mat& image) {
     PutU32(header, static_cast<uint32_t>(image.rows));
     header += {static_cast<char>(bit_depth), static_cast<char>(color_type), 0, 0, 0};
 
-    z_stream z{};
-    if (deflateInit2(&z, 1, Z_DEFLATED, 15, 8, Z_RLE) != Z_OK) ThrowIo("zlib: cannot start deflate");
+    thread_local Deflater d;
+    z_stream& z = d.z;
+    if (deflateReset(&z) != Z_OK) ThrowIo("zlib: cannot restart deflate");
     const size_t row_bytes = static_cast<size_t>(image.cols) * bytes_per_pixel + 1;
-    std::string idat(deflateBound(&z, static_cast<uLong>(row_bytes * image.rows)), '\0');
-    std::vector<unsigned char> row(row_bytes);
-    z.next_out = reinterpret_cast<Bytef*>(idat.data());
-    z.avail_out = static_cast<uInt>(idat.size());
+    d.idat.resize(std::max<size_t>(d.idat.size(), deflateBound(&z, static_cast<uLong>(row_bytes * image.rows))));
+    d.row.resize(row_bytes);
+    z.next_out = reinterpret_cast<Bytef*>(d.idat.data());
+    z.avail_out = static_cast<uInt>(d.idat.size());
     for (int y = 0; y < image.rows; ++y) {
-        FilterRow(image, y, bytes_per_pixel, row.data());
-        z.next_in = row.data();
+        FilterRow(image, y, bytes_per_pixel, d.row.data());
+        z.next_in = d.row.data();
         z.avail_in = static_cast<uInt>(row_bytes);
-        if (deflate(&z, y + 1 == image.rows ? Z_FINISH : Z_NO_FLUSH) == Z_STREAM_ERROR) {
-            deflateEnd(&z);
-            ThrowIo("zlib: deflate failed");
-        }
+        if (deflate(&z, y + 1 == image.rows ? Z_FINISH : Z_NO_FLUSH) == Z_STREAM_ERROR) ThrowIo("zlib: deflate failed");
     }
-    idat.resize(z.total_out);
-    deflateEnd(&z);
 
     std::string png("\x89PNG\r\n\x1a\n", 8);
-    PutChunk(png, "IHDR", header);
-    PutChunk(png, "IDAT", idat);
-    PutChunk(png, "IEND", "");
+    png.reserve(8 + 3 * 12 + header.size() + z.total_out);
+    PutChunk(png, "IHDR", header.data(), header.size());
+    PutChunk(png, "IDAT", d.idat.data(), z.total_out);
+    PutChunk(png, "IEND", "", 0);
     return png;
 }
 

@@ -1,7 +1,10 @@
 #include "renderer/renderer.h"
 
 #include <chrono>
-#include <future>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
 
 #include "renderer/color_sensor.h"
 #include "renderer/depth_align.h"
@@ -25,6 +28,72 @@ void Timed(double& ms, F&& f) {
 
 }  // namespace
 
+// A thread that runs one job at a time beside the calling thread.
+class Worker {
+public:
+    Worker() : thread_([this] { Loop(); }) {}
+    ~Worker() {
+        {
+            std::lock_guard lock(mutex_);
+            stop_ = true;
+        }
+        changed_.notify_all();
+        thread_.join();
+    }
+
+    // Runs `there` on the worker while `here` runs on this thread; returns when both are done
+    // (never before `there`, which may use what `here` unwinds), rethrowing what either threw.
+    template <typename Here>
+    void Beside(std::function<void()> there, const Here& here) {
+        {
+            std::lock_guard lock(mutex_);
+            job_ = std::move(there);
+            done_ = false;
+        }
+        changed_.notify_all();
+        std::exception_ptr here_error;
+        try {
+            here();
+        } catch (...) {
+            here_error = std::current_exception();
+        }
+        std::unique_lock lock(mutex_);
+        changed_.wait(lock, [&] { return done_; });
+        const std::exception_ptr there_error = std::exchange(error_, nullptr);
+        if (here_error) std::rethrow_exception(here_error);
+        if (there_error) std::rethrow_exception(there_error);
+    }
+
+private:
+    void Loop() {
+        std::unique_lock lock(mutex_);
+        for (;;) {
+            changed_.wait(lock, [&] { return stop_ || job_; });
+            if (stop_) return;
+            const std::function<void()> job = std::exchange(job_, nullptr);
+            lock.unlock();
+            std::exception_ptr error;
+            try {
+                job();
+            } catch (...) {
+                error = std::current_exception();
+            }
+            lock.lock();
+            error_ = error;
+            done_ = true;
+            changed_.notify_all();
+        }
+    }
+
+    std::mutex mutex_;
+    std::condition_variable changed_;
+    std::function<void()> job_;
+    bool done_ = true;
+    bool stop_ = false;
+    std::exception_ptr error_;
+    std::thread thread_;  // last: started once the rest is set up
+};
+
 // llvmpipe gets a shading thread more than the cores, and the ray cast beside it one thread
 // (DrawAndCast): the raster is the longer of the two, and the kernel shares the cores between
 // threads, not processes. Foliage bench -n 100, three alternating pairs: 14.8-15.0 -> 15.5-15.7
@@ -32,7 +101,8 @@ void Timed(double& ms, F&& f) {
 Renderer::Renderer(int threads)
     : context_(std::make_unique<GlContext>(threads + 1)),
       rasterizer_(std::make_unique<Rasterizer>(*context_)),
-      ray_caster_(std::make_unique<RayCaster>(threads)) {}
+      ray_caster_(std::make_unique<RayCaster>(threads)),
+      worker_(std::make_unique<Worker>()) {}
 
 Renderer::~Renderer() = default;
 
@@ -47,11 +117,8 @@ RenderedFrame Renderer::Render(const scene::FrameDescription& frame, RenderedFra
 }
 
 void Renderer::Prepare(const std::vector<std::shared_ptr<const scene::Asset>>& assets) {
-    std::future<void> build = std::async(std::launch::async, [&] {
-        for (const auto& a : assets) ray_caster_->Prepare(*a);
-    });
-    for (const auto& a : assets) rasterizer_->Prepare(*a);
-    build.get();
+    worker_->Beside([&] { for (const auto& a : assets) ray_caster_->Prepare(*a); },
+                    [&] { for (const auto& a : assets) rasterizer_->Prepare(*a); });
 }
 
 RenderedFrame Renderer::RenderPinhole(const scene::FrameDescription& frame, RenderedFrame reuse) {
@@ -88,14 +155,14 @@ RenderedFrame Renderer::DrawAndCast(const scene::FrameDescription& frame,
     StageTimes& t = out.times;
     // The ray cast runs beside the raster: llvmpipe shades on its own threads but transforms and
     // bins every triangle on this one, and the cast fills the core that leaves idle.
-    std::future<void> cast = std::async(std::launch::async, [&] {
-        Timed(t.ray_cast_ms, [&] { ray_caster_->Cast(frame, out.instance_ids, out.depth_m, /*threads=*/1); });
-        t.bvh_ms = ray_caster_->last_build_ms();
-        t.ray_cast_ms -= t.bvh_ms;
-        if (silhouettes) Timed(t.silhouettes_ms, [&] { out.silhouettes = silhouettes(); });
-    });
-    Timed(t.raster_ms, [&] { rasterizer_->Draw(frame, out.color_bgr, out.raster_depth_m); });
-    cast.get();
+    worker_->Beside(
+        [&] {
+            Timed(t.ray_cast_ms, [&] { ray_caster_->Cast(frame, out.instance_ids, out.depth_m, /*threads=*/1); });
+            t.bvh_ms = ray_caster_->last_build_ms();
+            t.ray_cast_ms -= t.bvh_ms;
+            if (silhouettes) Timed(t.silhouettes_ms, [&] { out.silhouettes = silhouettes(); });
+        },
+        [&] { Timed(t.raster_ms, [&] { rasterizer_->Draw(frame, out.color_bgr, out.raster_depth_m); }); });
     return out;
 }
 

@@ -20,6 +20,7 @@ class GlContext;
 class Rasterizer;
 class RayCaster;
 class DistortionResampler;
+class Worker;
 
 class Renderer {
 public:
@@ -50,6 +51,9 @@ private:
     std::unique_ptr<GlContext> context_;
     std::unique_ptr<Rasterizer> rasterizer_;
     std::unique_ptr<RayCaster> ray_caster_;
+    // The thread that the ray cast runs on beside the raster: one for the renderer's life, so a
+    // frame starts no thread (nor a new allocator arena).
+    std::unique_ptr<Worker> worker_;
     // The last distorted camera's resampling maps (far dearer to build than to apply; a run has
     // one camera per thread, and one Renderer per thread).
     std::unique_ptr<DistortionResampler> lens_;

@@ -309,7 +309,7 @@ TEST(RendererTest, LightsCastShadowsWhereTheGeometrySays) {
         const auto grey = [](const RenderedFrame& r, int x, int y) { return r.color_bgr.at<cv::Vec3b>(y, x)[1]; };
         EXPECT_LT(grey(lit, sx, sy), 0.6 * grey(unshadowed, sx, sy)) << "the wall behind the ball is in shadow at x = " << sx;
         // Beside the shadow (above it, and mirrored about the ball) the wall is lit as without shadows.
-        for (const auto [x, y] : {std::pair{sx, sy - 50}, std::pair{static_cast<int>(2 * cx) - sx, sy}}) {
+        for (const auto& [x, y] : {std::pair{sx, sy - 50}, std::pair{static_cast<int>(2 * cx) - sx, sy}}) {
             EXPECT_NEAR(grey(lit, x, y), grey(unshadowed, x, y), 1) << "lit wall at " << x << ", " << y;
         }
         EXPECT_EQ(cv::norm(lit.depth_m, unshadowed.depth_m, cv::NORM_INF), 0);
@@ -365,7 +365,8 @@ TEST(RendererTest, AlphaCardIsHitOnlyWhereItsTextureCovers) {
 
 // A 2:1 picture, red on its left half and blue on its right, behind a 4:3 frame: scaled to
 // cover (by the height), centre-cut, so the colours meet at the middle column; the ball stays
-// in front, instance ids and depth stay 0 behind; an undecodable file is bad input at the spec.
+// in front, instance ids and depth stay 0 behind; an undecodable file is bad input at the spec,
+// after which the renderer renders on.
 TEST(RendererTest, BackgroundImageCoversTheFrameBehindTheScene) {
     const std::filesystem::path dir = std::filesystem::temp_directory_path() / "berrysynth_backdrop_test";
     std::filesystem::create_directories(dir);
@@ -395,6 +396,9 @@ TEST(RendererTest, BackgroundImageCoversTheFrameBehindTheScene) {
         EXPECT_EQ(std::string(e.what()), "spec.yaml:3:7: background.images: '" + (dir / "broken.png").string() +
                                              "' cannot be decoded; re-save it as PNG or JPEG or remove it from the folder");
     }
+    // The error came from the raster while the ray cast ran beside it; the renderer goes on.
+    frame.background_image->file = dir / "halves.png";
+    EXPECT_EQ(renderer.Render(frame).color_bgr.at<cv::Vec3b>(5, 10), cv::Vec3b(0, 0, 200));
     std::filesystem::remove_all(dir);
 }
 
