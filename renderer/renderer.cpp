@@ -26,6 +26,17 @@ void Timed(double& ms, F&& f) {
     ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
+// Runs f; what it threw, or null.
+template <typename F>
+std::exception_ptr Caught(const F& f) {
+    try {
+        f();
+        return nullptr;
+    } catch (...) {
+        return std::current_exception();
+    }
+}
+
 }  // namespace
 
 // A thread that runs one job at a time beside the calling thread.
@@ -51,12 +62,7 @@ public:
             done_ = false;
         }
         changed_.notify_all();
-        std::exception_ptr here_error;
-        try {
-            here();
-        } catch (...) {
-            here_error = std::current_exception();
-        }
+        const std::exception_ptr here_error = Caught(here);
         std::unique_lock lock(mutex_);
         changed_.wait(lock, [&] { return done_; });
         const std::exception_ptr there_error = std::exchange(error_, nullptr);
@@ -72,12 +78,7 @@ private:
             if (stop_) return;
             const std::function<void()> job = std::exchange(job_, nullptr);
             lock.unlock();
-            std::exception_ptr error;
-            try {
-                job();
-            } catch (...) {
-                error = std::current_exception();
-            }
+            const std::exception_ptr error = Caught(job);
             lock.lock();
             error_ = error;
             done_ = true;
@@ -94,8 +95,8 @@ private:
     std::thread thread_;  // last: started once the rest is set up
 };
 
-// llvmpipe gets a shading thread more than the cores, and the ray cast beside it one thread
-// (DrawAndCast): the raster is the longer of the two, and the kernel shares the cores between
+// llvmpipe gets a shading thread more than `threads`, and the casts beside it on the worker one
+// thread (DrawAndCast): the raster is the longer of the two, and the kernel shares the cores between
 // threads, not processes. Foliage bench -n 100, three alternating pairs: 14.8-15.0 -> 15.5-15.7
 // frames/s (2 threads); the single-berry and 720p benches did not change.
 Renderer::Renderer(int threads)

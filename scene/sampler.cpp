@@ -385,7 +385,6 @@ std::vector<std::shared_ptr<const Asset>> GenerateVariants(const SceneSpec& spec
                 return made;
             });
         }
-        if (assets.MeshFruit(g)) jobs.push_back([&, g] { return std::vector<std::shared_ptr<const Asset>>{assets.MeshFruit(g)}; });
     }
     for (size_t g = 0; g < spec.foliage.size(); ++g) {
         const FoliageSpec& f = spec.foliage[g];
@@ -395,7 +394,6 @@ std::vector<std::shared_ptr<const Asset>> GenerateVariants(const SceneSpec& spec
             });
         }
     }
-    if (assets.Ground()) jobs.push_back([&] { return std::vector<std::shared_ptr<const Asset>>{assets.Ground()}; });
     std::vector<std::vector<std::shared_ptr<const Asset>>> made(jobs.size());
     std::atomic<size_t> next{0};
     std::exception_ptr error;
@@ -417,6 +415,10 @@ std::vector<std::shared_ptr<const Asset>> GenerateVariants(const SceneSpec& spec
     if (error) std::rethrow_exception(error);
     std::vector<std::shared_ptr<const Asset>> out;
     for (auto& m : made) out.insert(out.end(), m.begin(), m.end());
+    for (size_t g = 0; g < spec.fruit.size(); ++g) {
+        if (assets.MeshFruit(g)) out.push_back(assets.MeshFruit(g));
+    }
+    if (assets.Ground()) out.push_back(assets.Ground());
     return out;
 }
 

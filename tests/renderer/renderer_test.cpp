@@ -116,16 +116,22 @@ TEST(RendererTest, ReusedBuffersAreFilledInPlaceWithTheSameFrame) {
     EXPECT_EQ(reused.silhouettes[0].pixel_count, fresh.silhouettes[0].pixel_count);
 }
 
-// Prepared assets (meshes uploaded, BVHs built before the first frame) render the same frame as
-// assets built when a frame first draws them.
-TEST(RendererTest, PreparedAssetsRenderTheSameFrame) {
-    scene::FrameDescription frame = AxisFrame(160, 120, 150);
-    const std::shared_ptr<const scene::Asset> sphere = SphereAsset(0.05, 24, 32, 1);
-    frame.instances.push_back(At(sphere, Eigen::Vector3d(0.01, 0, 0.5), 1, Eigen::Matrix3d::Identity()));
-    Renderer lazy(2), prepared(2);
-    const RenderedFrame a = lazy.Render(frame);
-    prepared.Prepare({sphere});
-    const RenderedFrame b = prepared.Render(frame);
+// Prepare fills both the raster's and the ray cast's cache: a frame then draws the prepared mesh,
+// exactly as a frame that built it lazily. Both caches are keyed by asset id, so an asset that
+// only shares the prepared one's id shows which mesh each pass drew (a Prepare that did nothing
+// would draw the smaller sphere).
+TEST(RendererTest, PreparedAssetsAreWhatFramesDraw) {
+    const auto frame_of = [](std::shared_ptr<const scene::Asset> asset) {
+        scene::FrameDescription frame = AxisFrame(160, 120, 150);
+        frame.instances.push_back(At(std::move(asset), Eigen::Vector3d(0.01, 0, 0.5), 1, Eigen::Matrix3d::Identity()));
+        return frame;
+    };
+    const std::shared_ptr<const scene::Asset> big = SphereAsset(0.05, 24, 32, 1), small = SphereAsset(0.02, 24, 32, 1);
+    Renderer lazy(2), other(2), prepared(2);
+    const RenderedFrame a = lazy.Render(frame_of(big));
+    ASSERT_LT(cv::countNonZero(other.Render(frame_of(small)).instance_ids), cv::countNonZero(a.instance_ids) / 2);
+    prepared.Prepare({big});
+    const RenderedFrame b = prepared.Render(frame_of(small));
     for (const auto& [x, y] : {std::pair(&a.color_bgr, &b.color_bgr), std::pair(&a.depth_m, &b.depth_m),
                                std::pair(&a.instance_ids, &b.instance_ids), std::pair(&a.raster_depth_m, &b.raster_depth_m)}) {
         EXPECT_EQ(cv::norm(*x, *y, cv::NORM_INF), 0.0);
