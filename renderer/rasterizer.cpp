@@ -5,9 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 #include <cstring>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,6 +63,8 @@ namespace {
     X(PFNGLDRAWARRAYSPROC, DrawArrays)                                                          \
     X(PFNGLTEXTURESTORAGE2DPROC, TextureStorage2D)                                              \
     X(PFNGLTEXTURESUBIMAGE2DPROC, TextureSubImage2D)                                            \
+    X(PFNGLTEXTURESUBIMAGE3DPROC, TextureSubImage3D)                                            \
+    X(PFNGLFLUSHPROC, Flush)                                                                    \
     X(PFNGLGENERATETEXTUREMIPMAPPROC, GenerateTextureMipmap)                                    \
     X(PFNGLNAMEDFRAMEBUFFERTEXTUREPROC, NamedFramebufferTexture)                                \
     X(PFNGLCREATEFRAMEBUFFERSPROC, CreateFramebuffers)                                          \
@@ -79,14 +79,11 @@ namespace {
     X(PFNGLCHECKNAMEDFRAMEBUFFERSTATUSPROC, CheckNamedFramebufferStatus)                        \
     X(PFNGLCLEARNAMEDFRAMEBUFFERFVPROC, ClearNamedFramebufferfv)                                \
     X(PFNGLNAMEDFRAMEBUFFERDRAWBUFFERPROC, NamedFramebufferDrawBuffer)                          \
-    X(PFNGLNAMEDFRAMEBUFFERTEXTURELAYERPROC, NamedFramebufferTextureLayer)                      \
     X(PFNGLCREATETEXTURESPROC, CreateTextures)                                                  \
     X(PFNGLDELETETEXTURESPROC, DeleteTextures)                                                  \
     X(PFNGLTEXTURESTORAGE3DPROC, TextureStorage3D)                                              \
     X(PFNGLTEXTUREPARAMETERIPROC, TextureParameteri)                                            \
-    X(PFNGLTEXTUREPARAMETERFVPROC, TextureParameterfv)                                          \
     X(PFNGLBINDTEXTUREUNITPROC, BindTextureUnit)                                                \
-    X(PFNGLPOLYGONOFFSETPROC, PolygonOffset)                                                    \
     X(PFNGLSCISSORPROC, Scissor)                                                                \
     X(PFNGLFRONTFACEPROC, FrontFace)                                                            \
     X(PFNGLUNIFORM1IVPROC, Uniform1iv)
@@ -104,7 +101,7 @@ struct Gl {
 
 constexpr int kMaxLights = 8;
 
-// The geometry and shadow programs come in two variants: as written, and with BERRYSYNTH_ALPHA
+// The geometry program comes in two variants: as written, and with BERRYSYNTH_ALPHA
 // defined for meshes with a texture (scene::Mesh::texture), whose fragments take their colour from
 // it and are discarded on its holes. Opaque meshes keep the first: a shader that may discard
 // loses llvmpipe's early depth test.
@@ -196,8 +193,8 @@ void main() { gl_Position = vec4(gl_VertexID == 1 ? 3.0 : -1.0, gl_VertexID == 2
 
 // GGX microfacet specular (Smith-Schlick visibility, Schlick Fresnel) over a Lambert base, so
 // that the material's roughness sets how tight and bright a berry's highlight is; a hemisphere
-// ambient term; shadow-mapped lights. Lighting in linear RGB times the sensor's gain, output
-// encoded to sRGB. Pixels where nothing was drawn (z = 0) are left to the CPU (sky, backdrop).
+// ambient term; lights shadowed where the ray cast's shadow rays say (RayCaster::Begin). Lighting
+// in linear RGB times the sensor's gain, output encoded to sRGB. Pixels where nothing was drawn (z = 0) are left to the CPU (sky, backdrop).
 const char* kLightingFragmentShader = R"(#version 450 core
 layout(location = 0) out vec4 out_color;
 const int kMaxLights = 8;
@@ -207,11 +204,8 @@ uniform vec4 intrinsics;  // fx, fy, cx, cy
 uniform int light_count;
 uniform vec4 light_vector[kMaxLights];  // xyz: direction the light travels (w = 0) or position (w = 1)
 uniform vec3 light_radiance[kMaxLights];
-uniform int shadow_layer[kMaxLights];          // -1: the light casts no shadow
-uniform mat4 shadow_from_camera[kMaxLights];   // into the light's shadow map, [0, 1]^3 after /w
-uniform float shadow_offset_m[kMaxLights];     // normal offset against self-shadowing
-uniform float shadow_extent[kMaxLights];       // the light's map is [0, extent]^2 of its layer
-uniform sampler2DArrayShadow shadow_maps;
+uniform int lit_layer[kMaxLights];  // the light's layer of lit_masks; -1: it casts no shadow
+uniform sampler2DArray lit_masks;   // 1 where the light reaches the pixel's surface, 0 in shadow
 uniform vec3 ambient_sky;
 uniform vec3 ambient_ground;
 uniform vec3 up_cam;
@@ -219,15 +213,6 @@ uniform vec3 gain_rgb;
 vec3 ToSrgb(vec3 c) {
     c = clamp(c, 0.0, 1.0);
     return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
-}
-// 1 where light i reaches p, 0 in its shadow (2x2 PCF where the map's texels straddle an edge).
-float Lit(int i, vec3 p, vec3 n) {
-    if (shadow_layer[i] < 0) return 1.0;
-    vec4 s = shadow_from_camera[i] * vec4(p + n * shadow_offset_m[i], 1.0);
-    if (s.w <= 0.0) return 1.0;  // behind a point light
-    s.xyz /= s.w;
-    if (max(s.x, s.y) > shadow_extent[i]) return 1.0;  // beyond the casters (below 0: the border)
-    return texture(shadow_maps, vec4(s.xy, float(shadow_layer[i]), s.z));
 }
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
@@ -268,7 +253,7 @@ void main() {
         }
         float ndl = max(dot(n, l), 0.0);
         if (ndl <= 0.0) continue;
-        float lit = Lit(i, p_cam, n);
+        float lit = lit_layer[i] < 0 ? 1.0 : texelFetch(lit_masks, ivec3(px, lit_layer[i]), 0).r;
         if (lit <= 0.0) continue;
         vec3 h = normalize(l + v);
         float ndh = max(dot(n, h), 0.0);
@@ -284,39 +269,6 @@ void main() {
 }
 )";
 
-// The shadow pass writes depth only (through the holes of textured meshes, as the camera sees).
-const char* kShadowVertexShader = R"(#version 450 core
-layout(location = 0) in vec3 position;
-uniform mat4 clip_from_object;
-#ifdef BERRYSYNTH_ALPHA
-layout(location = 3) in vec2 uv_in;
-out vec2 uv;
-#endif
-void main() {
-#ifdef BERRYSYNTH_ALPHA
-    uv = uv_in;
-#endif
-    gl_Position = clip_from_object * vec4(position, 1.0);
-}
-)";
-const char* kShadowFragmentShader = R"(#version 450 core
-)" BERRYSYNTH_TEXEL_GLSL R"(
-void main() {
-#ifdef BERRYSYNTH_ALPHA
-    if (Texel().a < 0.5) discard;
-#endif
-}
-)";
-
-// Sides of a light's square shadow map. The maps cover the casters' bounds only (fruit, stalks,
-// leaves; not the ground) with texels of half a pixel's footprint at the nearest caster, in
-// powers of two between these. 2048 at the usual scene sizes (< 1 m) is a texel under 0.5 mm;
-// at 1024 the shadows of stalks broke into dots on a close-up (scenes/pictures/berry_closeup.yaml).
-// A lone berry needs only the smallest: filling a 2048 map with it took most of its frame's
-// raster time.
-constexpr int kShadowMapPx = 2048;
-constexpr int kMinShadowMapPx = 512;
-
 struct GpuMesh {
     GLuint vao = 0;
     GLuint buffers[5] = {};  // positions, normals, colours, uvs (textured meshes), triangles
@@ -324,85 +276,11 @@ struct GpuMesh {
     bool has_holes = false;  // the texture's (scene::Texture::HasHoles); without, it is mipmapped
     GLsizei index_count = 0;
     scene::Material material;
-    scene::Bounds bounds;  // model coordinates: fits the shadow maps to the casters
+    scene::Bounds bounds;  // model coordinates: the lighting pass's rectangle
     // Back faces culled (scene::IsClosedOutward): procedural berries are closed shells, and
     // their triangles were most of the foliage bench frame's.
     bool cull_back_faces = false;
 };
-
-// A light's view of the casters: world points to [0, extent]^2 x [0, 1] after the divide by w
-// (x, y on the shadow map's layer, of which it uses the lower left side x side texels; z its
-// depth), and the size of a map texel at the casters.
-struct ShadowView {
-    Eigen::Matrix4d map_from_world;
-    int side;
-    double texel_m;
-    double Extent() const { return static_cast<double>(side) / kShadowMapPx; }
-};
-
-// Directional lights look along their direction with an orthographic box around the casters;
-// point lights with a perspective cone around the casters' bounding sphere, and cast nothing
-// when they stand inside it (a cube map would be needed). The depth range spans every instance
-// so that all receivers fall inside it.
-std::optional<ShadowView> FitShadowView(const scene::Light& light, const Eigen::AlignedBox3d& casters,
-                                        const Eigen::AlignedBox3d& everything, double wanted_texel_m) {
-    using Eigen::Vector3d;
-    const auto corners = [](const Eigen::AlignedBox3d& b) {
-        std::array<Vector3d, 8> c;
-        for (int i = 0; i < 8; ++i) c[i] = b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i));
-        return c;
-    };
-    Eigen::Matrix4d map_from_light = Eigen::Matrix4d::Zero();
-    Eigen::Isometry3d light_from_world = Eigen::Isometry3d::Identity();
-    double extent_m = 0;  // of the map at the casters
-    const auto frame_along = [&](const Vector3d& z, const Vector3d& origin) {
-        const Vector3d x = z.unitOrthogonal(), y = z.cross(x);
-        light_from_world.linear().row(0) = x;
-        light_from_world.linear().row(1) = y;
-        light_from_world.linear().row(2) = z;
-        light_from_world.translation() = -(light_from_world.linear() * origin);
-    };
-    if (light.directional) {
-        frame_along(light.direction_world.normalized(), Vector3d::Zero());
-        Eigen::AlignedBox3d box;
-        for (const Vector3d& c : corners(casters)) box.extend(light_from_world * c);
-        const double pad = 0.01 * box.sizes().head<2>().maxCoeff() + 1e-3;
-        box.min().head<2>().array() -= pad;
-        box.max().head<2>().array() += pad;
-        for (const Vector3d& c : corners(everything)) box.extend(light_from_world * c);
-        const Vector3d size = box.sizes().cwiseMax(1e-6);
-        for (int a = 0; a < 3; ++a) {
-            map_from_light(a, a) = 1 / size[a];
-            map_from_light(a, 3) = -box.min()[a] / size[a];
-        }
-        map_from_light(3, 3) = 1;
-        extent_m = size.head<2>().maxCoeff();
-    } else {
-        const Vector3d centre = casters.center();
-        const double radius = 0.5 * casters.diagonal().norm();
-        const double distance = (centre - light.position_world).norm();
-        if (distance < 1.05 * radius) return std::nullopt;
-        frame_along((centre - light.position_world) / distance, light.position_world);
-        const double tan_half = radius / std::sqrt(distance * distance - radius * radius);
-        const double near_m = distance - radius;
-        double far_m = distance + radius;
-        for (const Vector3d& c : corners(everything)) far_m = std::max(far_m, (light_from_world * c).z());
-        // u = (x / (z tan) + 1) / 2 and the usual perspective depth, mapped to [0, 1].
-        map_from_light(0, 0) = map_from_light(1, 1) = 0.5 / tan_half;
-        map_from_light(0, 2) = map_from_light(1, 2) = 0.5;
-        map_from_light(2, 2) = far_m / (far_m - near_m);
-        map_from_light(2, 3) = -far_m * near_m / (far_m - near_m);
-        map_from_light(3, 2) = 1;
-        extent_m = 2 * distance * tan_half;
-    }
-    int side = kShadowMapPx;
-    if (wanted_texel_m > 0) {
-        for (side = kMinShadowMapPx; side < kShadowMapPx && extent_m / side > wanted_texel_m;) side *= 2;
-    }
-    ShadowView view{map_from_light * light_from_world.matrix(), side, extent_m / side};
-    view.map_from_world.topRows<2>() *= view.Extent();
-    return view;
-}
 
 constexpr float kNearM = 0.005f;
 constexpr float kFarM = 200.0f;
@@ -414,7 +292,6 @@ struct Rasterizer::Impl {
     Gl gl;
     GLuint geometry_program[2] = {};  // plain, BERRYSYNTH_ALPHA
     GLuint lighting_program = 0;
-    GLuint shadow_program[2] = {};
     GLuint empty_vao = 0;  // the lighting pass's triangle has no vertex data
     // The geometry pass draws into the G-buffer texture (kGeometryFragmentShader) and a depth
     // buffer; the lighting pass reads it and draws the colour.
@@ -422,10 +299,10 @@ struct Rasterizer::Impl {
     GLuint lighting_fbo = 0;
     GLuint gbuffer = 0;
     GLuint renderbuffers[2] = {};  // depth, colour
-    GLuint shadow_fbo = 0;
-    GLuint shadow_maps = 0;  // GL_TEXTURE_2D_ARRAY of depth, one layer per shadowed light
-    int shadow_layers = 0;
+    GLuint lit_masks = 0;  // GL_TEXTURE_2D_ARRAY, R8, a layer per shadowed light
+    int lit_layers = 0;
     int width = 0, height = 0;
+    cv::Rect shaded;  // the lighting pass's rectangle, set by the geometry pass
     AssetCache<GpuMesh> meshes;  // by asset id
     Backdrop backdrop;
     cv::Mat rgba;
@@ -479,33 +356,24 @@ struct Rasterizer::Impl {
         return p;
     }
 
-    // Room for `layers` shadow maps; depth compared in the sampler (2x2 PCF with GL_LINEAR),
-    // and outside the map everything is lit (border depth 1).
-    void ReserveShadowMaps(int layers) {
-        if (layers <= shadow_layers) return;
-        if (shadow_maps) gl.DeleteTextures(1, &shadow_maps);
-        gl.CreateTextures(GL_TEXTURE_2D_ARRAY, 1, &shadow_maps);
-        gl.TextureStorage3D(shadow_maps, 1, GL_DEPTH_COMPONENT32F, kShadowMapPx, kShadowMapPx, layers);
-        gl.TextureParameteri(shadow_maps, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-        gl.TextureParameteri(shadow_maps, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-        gl.TextureParameteri(shadow_maps, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_BORDER);
-        gl.TextureParameteri(shadow_maps, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_BORDER);
-        const float border[4] = {1, 1, 1, 1};
-        gl.TextureParameterfv(shadow_maps, GL_TEXTURE_BORDER_COLOR, border);
-        gl.TextureParameteri(shadow_maps, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
-        gl.TextureParameteri(shadow_maps, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-        if (!shadow_fbo) {
-            gl.CreateFramebuffers(1, &shadow_fbo);
-            gl.NamedFramebufferDrawBuffer(shadow_fbo, GL_NONE);
-            gl.NamedFramebufferReadBuffer(shadow_fbo, GL_NONE);
-        }
-        shadow_layers = layers;
-        CheckGl("shadow map setup");
+    // Room for `layers` masks of the frame's size.
+    void ReserveLitMasks(int layers) {
+        if (layers <= lit_layers) return;
+        if (lit_masks) gl.DeleteTextures(1, &lit_masks);
+        gl.CreateTextures(GL_TEXTURE_2D_ARRAY, 1, &lit_masks);
+        gl.TextureStorage3D(lit_masks, 1, GL_R8, width, height, layers);
+        gl.TextureParameteri(lit_masks, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        gl.TextureParameteri(lit_masks, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        lit_layers = layers;
+        CheckGl("shadow mask setup");
     }
 
     void Resize(int w, int h) {
         if (w == width && h == height) return;
         if (geometry_fbo) ReleaseFramebuffers();
+        if (lit_masks) gl.DeleteTextures(1, &lit_masks);
+        lit_masks = 0;
+        lit_layers = 0;
         gl.CreateTextures(GL_TEXTURE_2D, 1, &gbuffer);
         gl.TextureStorage2D(gbuffer, 1, GL_RGBA32UI, w, h);
         // Integer textures are incomplete with the default (linear) filters.
@@ -597,7 +465,6 @@ struct Rasterizer::Impl {
 Rasterizer::Rasterizer(GlContext& context) : impl_(std::make_unique<Impl>(context)) {
     for (const bool alpha : {false, true}) {
         impl_->geometry_program[alpha] = impl_->Link(kVertexShader, kGeometryFragmentShader, alpha);
-        impl_->shadow_program[alpha] = impl_->Link(kShadowVertexShader, kShadowFragmentShader, alpha);
     }
     impl_->lighting_program = impl_->Link(kLightingVertexShader, kLightingFragmentShader);
     impl_->gl.CreateVertexArrays(1, &impl_->empty_vao);
@@ -607,12 +474,8 @@ Rasterizer::~Rasterizer() {
     Gl& gl = impl_->gl;
     if (impl_->geometry_fbo) impl_->ReleaseFramebuffers();
     gl.DeleteVertexArrays(1, &impl_->empty_vao);
-    if (impl_->shadow_fbo) gl.DeleteFramebuffers(1, &impl_->shadow_fbo);
-    if (impl_->shadow_maps) gl.DeleteTextures(1, &impl_->shadow_maps);
-    for (int alpha = 0; alpha < 2; ++alpha) {
-        gl.DeleteProgram(impl_->geometry_program[alpha]);
-        gl.DeleteProgram(impl_->shadow_program[alpha]);
-    }
+    if (impl_->lit_masks) gl.DeleteTextures(1, &impl_->lit_masks);
+    for (int alpha = 0; alpha < 2; ++alpha) gl.DeleteProgram(impl_->geometry_program[alpha]);
     gl.DeleteProgram(impl_->lighting_program);
 }
 
@@ -621,7 +484,7 @@ void Rasterizer::Prepare(const scene::Asset& asset) {
     impl_->Upload(asset);
 }
 
-void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, cv::Mat& depth_m) {
+void Rasterizer::DrawGeometry(const scene::FrameDescription& frame) {
     Impl& r = *impl_;
     Gl& gl = r.gl;
     const scene::CameraIntrinsics& k = frame.camera;
@@ -629,87 +492,31 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
     r.Resize(k.width, k.height);
     gl.Enable(GL_DEPTH_TEST);
     gl.DepthFunc(GL_LESS);
-    // Both the camera and the lights' shadow views look along +z of a right-handed frame
-    // (OpenCV's camera convention), which mirrors OpenGL's: faces wound counter-clockwise seen
-    // from outside reach the window clockwise.
+    // The camera looks along +z of a right-handed frame (OpenCV's convention), which mirrors
+    // OpenGL's: faces wound counter-clockwise seen from outside reach the window clockwise.
     gl.FrontFace(GL_CW);
     gl.Disable(GL_CULL_FACE);
 
-    // Shadow maps first: one depth-only pass per shadowed light over the casters (not the
-    // ground, which has nothing beneath it to shadow).
     // The lighting pass shades only the image rectangle that the instances' bounds cover (all of
     // it when a bound reaches behind the camera).
     const Eigen::Isometry3d camera_from_world = frame.world_from_camera.inverse();
-    Eigen::AlignedBox3d casters, everything;
     Eigen::AlignedBox2d drawn;
     bool drawn_everywhere = false;
     for (const scene::Instance& inst : frame.instances) {
         const scene::Bounds& b = r.Upload(*inst.asset).bounds;
         for (int i = 0; i < 8; ++i) {
             const Eigen::Vector3d c(i & 1 ? b.max.x() : b.min.x(), i & 2 ? b.max.y() : b.min.y(), i & 4 ? b.max.z() : b.min.z());
-            const Eigen::Vector3d w = inst.world_from_object * c;
-            everything.extend(w);
-            if (inst.category != scene::Category::kGround) casters.extend(w);
-            const Eigen::Vector3d p = camera_from_world * w;
+            const Eigen::Vector3d p = camera_from_world * (inst.world_from_object * c);
             if (p.z() < kNearM) drawn_everywhere = true;
             else drawn.extend(Eigen::Vector2d(k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy));
         }
     }
-    double nearest_caster_m = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < 8 && !casters.isEmpty(); ++i) {
-        nearest_caster_m = std::min(nearest_caster_m, (camera_from_world * casters.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i))).z());
-    }
-    // 0 (the finest map) when the camera stands among the casters.
-    const double wanted_texel_m = 0.5 * std::max(nearest_caster_m, 0.0) / std::max(k.fx, k.fy);
-    const int light_count = std::min<int>(kMaxLights, static_cast<int>(frame.lights.size()));
-    std::vector<std::optional<ShadowView>> views(light_count);
-    int layers = 0;
-    GLint shadow_layer[kMaxLights];
-    std::fill(std::begin(shadow_layer), std::end(shadow_layer), -1);
-    for (int i = 0; i < light_count && !casters.isEmpty(); ++i) {
-        if (frame.lights[i].shadows) views[i] = FitShadowView(frame.lights[i], casters, everything, wanted_texel_m);
-        if (views[i]) shadow_layer[i] = layers++;
-    }
-    r.ReserveShadowMaps(std::max(layers, 1));
-    if (layers > 0) {
-        gl.BindFramebuffer(GL_FRAMEBUFFER, r.shadow_fbo);
-        gl.Viewport(0, 0, kShadowMapPx, kShadowMapPx);
-        // Slope-scaled offset against acne on the casters' own lit faces.
-        gl.Enable(GL_POLYGON_OFFSET_FILL);
-        gl.PolygonOffset(2.0f, 4.0f);
-        gl.Enable(GL_SCISSOR_TEST);
-        // The map's [0, 1]^3 back to clip space.
-        Eigen::Matrix4d clip_from_map = 2 * Eigen::Matrix4d::Identity();
-        clip_from_map(3, 3) = 1;
-        clip_from_map.topRightCorner<3, 1>().setConstant(-1);
-        const float far_depth = 1.0f;
-        for (int i = 0; i < light_count; ++i) {
-            if (!views[i]) continue;
-            gl.NamedFramebufferTextureLayer(r.shadow_fbo, GL_DEPTH_ATTACHMENT, r.shadow_maps, 0, shadow_layer[i]);
-            // The used texels and a row and column beyond (which 2x2 filtering at the edge reads).
-            gl.Scissor(0, 0, views[i]->side + 1, views[i]->side + 1);
-            gl.ClearNamedFramebufferfv(r.shadow_fbo, GL_DEPTH, 0, &far_depth);
-            const Eigen::Matrix4d clip_from_world = clip_from_map * views[i]->map_from_world;
-            for (const bool alpha : {false, true}) {
-                const GLuint program = r.shadow_program[alpha];
-                gl.UseProgram(program);
-                const GLint clip_loc = gl.GetUniformLocation(program, "clip_from_object");
-                if (alpha) gl.Uniform1i(gl.GetUniformLocation(program, "albedo_map"), kAlbedoUnit);
-                for (const scene::Instance& inst : frame.instances) {
-                    if (inst.category == scene::Category::kGround) continue;
-                    const GpuMesh& m = r.Upload(*inst.asset);
-                    if ((m.texture != 0) != alpha) continue;
-                    const Eigen::Matrix4f clip_from_object = (clip_from_world * inst.world_from_object.matrix()).cast<float>();
-                    gl.UniformMatrix4fv(clip_loc, 1, GL_FALSE, clip_from_object.data());
-                    if (alpha) gl.BindTextureUnit(kAlbedoUnit, m.texture);
-                    r.Draw(m);
-                }
-            }
-        }
-        gl.Disable(GL_POLYGON_OFFSET_FILL);
-        gl.Disable(GL_SCISSOR_TEST);
-        gl.Disable(GL_CULL_FACE);
-        r.CheckGl("shadow pass");
+    const cv::Rect frame_rect(0, 0, k.width, k.height);
+    r.shaded = drawn_everywhere ? frame_rect : cv::Rect();  // empty when nothing is drawn
+    if (!drawn_everywhere && !drawn.isEmpty()) {
+        const Eigen::Vector2d lo = drawn.min().cwiseMax(0.0).cwiseMin(Eigen::Vector2d(k.width, k.height)).array().floor();
+        const Eigen::Vector2d hi = drawn.max().cwiseMax(0.0).cwiseMin(Eigen::Vector2d(k.width, k.height)).array().ceil();
+        r.shaded = cv::Rect(cv::Point(static_cast<int>(lo.x()), static_cast<int>(lo.y())), cv::Point(static_cast<int>(hi.x()) + 1, static_cast<int>(hi.y()) + 1)) & frame_rect;
     }
 
     // Geometry pass.
@@ -771,7 +578,17 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
     gl.Disable(GL_CULL_FACE);
     r.CheckGl("geometry pass");
     r.meshes.EndFrame();
+    // llvmpipe rasterises the pass on its threads from here, while the caller waits for the masks.
+    gl.Flush();
+}
 
+void Rasterizer::Shade(const scene::FrameDescription& frame, const std::vector<cv::Mat>& lit, cv::Mat& color_bgr, cv::Mat& depth_m) {
+    Impl& r = *impl_;
+    Gl& gl = r.gl;
+    const scene::CameraIntrinsics& k = frame.camera;
+    BERRYSYNTH_CHECK(k.width == r.width && k.height == r.height);
+    r.context.MakeCurrent();
+    const Eigen::Isometry3d camera_from_world = frame.world_from_camera.inverse();
     // Lighting pass.
     gl.BindFramebuffer(GL_FRAMEBUFFER, r.lighting_fbo);
     gl.Disable(GL_DEPTH_TEST);
@@ -787,10 +604,24 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
     gl.Uniform3fv(loc("ambient_ground"), 1, frame.ambient_ground.data());
     const Eigen::Vector3f gain = frame.color_sensor ? frame.color_sensor->gain_rgb : Eigen::Vector3f::Ones();
     gl.Uniform3fv(loc("gain_rgb"), 1, gain.data());
+    const int light_count = std::min<int>(kMaxLights, static_cast<int>(frame.lights.size()));
     gl.Uniform1i(loc("light_count"), light_count);
-    gl.Uniform1iv(loc("shadow_layer"), kMaxLights, shadow_layer);
-    gl.BindTextureUnit(0, r.shadow_maps);
-    gl.Uniform1i(loc("shadow_maps"), 0);
+    GLint lit_layer[kMaxLights];
+    std::fill(std::begin(lit_layer), std::end(lit_layer), -1);
+    int layers = 0;
+    for (int i = 0; i < light_count; ++i) {
+        if (frame.lights[i].shadows) lit_layer[i] = layers++;
+    }
+    BERRYSYNTH_CHECK(lit.size() >= static_cast<size_t>(layers));
+    r.ReserveLitMasks(std::max(layers, 1));
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    for (int layer = 0; layer < layers; ++layer) {
+        BERRYSYNTH_CHECK(lit[layer].type() == CV_8U && lit[layer].cols == k.width && lit[layer].rows == k.height && lit[layer].isContinuous());
+        gl.TextureSubImage3D(r.lit_masks, 0, 0, 0, layer, k.width, k.height, 1, GL_RED, GL_UNSIGNED_BYTE, lit[layer].data);
+    }
+    gl.Uniform1iv(loc("lit_layer"), kMaxLights, lit_layer);
+    gl.BindTextureUnit(0, r.lit_masks);
+    gl.Uniform1i(loc("lit_masks"), 0);
     for (int i = 0; i < light_count; ++i) {
         const scene::Light& l = frame.lights[i];
         Eigen::Vector4f v;
@@ -802,26 +633,10 @@ void Rasterizer::Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, 
         const std::string index = "[" + std::to_string(i) + "]";
         gl.Uniform4fv(loc(("light_vector" + index).c_str()), 1, v.data());
         gl.Uniform3fv(loc(("light_radiance" + index).c_str()), 1, l.radiance.data());
-        if (views[i]) {
-            const Eigen::Matrix4f m = (views[i]->map_from_world * frame.world_from_camera.matrix()).cast<float>();
-            gl.UniformMatrix4fv(loc(("shadow_from_camera" + index).c_str()), 1, GL_FALSE, m.data());
-            // Two texels along the normal: enough to clear the map's steps on curved skin.
-            gl.Uniform1f(loc(("shadow_offset_m" + index).c_str()), static_cast<float>(2 * views[i]->texel_m));
-            gl.Uniform1f(loc(("shadow_extent" + index).c_str()), static_cast<float>(views[i]->Extent()));
-        }
     }
     gl.BindVertexArray(r.empty_vao);
-    if (!drawn_everywhere) {
-        cv::Rect rect;  // empty when nothing is drawn
-        if (!drawn.isEmpty()) {
-            const Eigen::Vector2d lo = drawn.min().cwiseMax(0.0).cwiseMin(Eigen::Vector2d(k.width, k.height)).array().floor();
-            const Eigen::Vector2d hi = drawn.max().cwiseMax(0.0).cwiseMin(Eigen::Vector2d(k.width, k.height)).array().ceil();
-            rect = cv::Rect(cv::Point(static_cast<int>(lo.x()), static_cast<int>(lo.y())), cv::Point(static_cast<int>(hi.x()) + 1, static_cast<int>(hi.y()) + 1)) &
-                   cv::Rect(0, 0, k.width, k.height);
-        }
-        gl.Enable(GL_SCISSOR_TEST);
-        gl.Scissor(rect.x, rect.y, rect.width, rect.height);
-    }
+    gl.Enable(GL_SCISSOR_TEST);
+    gl.Scissor(r.shaded.x, r.shaded.y, r.shaded.width, r.shaded.height);
     gl.DrawArrays(GL_TRIANGLES, 0, 3);
     gl.Disable(GL_SCISSOR_TEST);
     r.CheckGl("lighting pass");

@@ -1,9 +1,11 @@
-// The raster pass: shaded sRGB colour and z-depth of a frame, drawn with OpenGL 4.5 core.
+// The raster pass: shaded sRGB colour and z-depth of a frame, drawn with OpenGL 4.5 core and
+// shadowed where the ray cast says.
 // Meshes are uploaded once per asset and drawn per instance.
 #pragma once
 
 #include <opencv2/core.hpp>
 #include <memory>
+#include <vector>
 
 #include "scene/frame.h"
 
@@ -18,9 +20,12 @@ public:
     Rasterizer(const Rasterizer&) = delete;
     Rasterizer& operator=(const Rasterizer&) = delete;
 
-    // Fills color_bgr (CV_8UC3) and depth_m (CV_32F, 0 where nothing was drawn), reusing their
-    // storage when the size is unchanged.
-    void Draw(const scene::FrameDescription& frame, cv::Mat& color_bgr, cv::Mat& depth_m);
+    // A frame in two steps: the geometry pass, then, with the ray cast's shadow masks
+    // (RayCaster::Begin: a CV_8U image per light with `shadows`, in order), the lighting
+    // pass. Shade fills color_bgr (CV_8UC3) and depth_m (CV_32F, 0 where nothing was drawn),
+    // reusing their storage when the size is unchanged.
+    void DrawGeometry(const scene::FrameDescription& frame);
+    void Shade(const scene::FrameDescription& frame, const std::vector<cv::Mat>& lit, cv::Mat& color_bgr, cv::Mat& depth_m);
     // Uploads the asset's mesh now rather than at the first frame that draws it.
     void Prepare(const scene::Asset& asset);
 

@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <limits>
 #include <memory>
@@ -21,22 +22,7 @@ void OnEmbreeError(void* user, RTCError code, const char* message) {
     *last = "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : "");
 }
 
-// Runs body(row_begin, row_end) on `threads` threads over interleaved bands of rows.
-template <typename Body>
-void ParallelRows(int rows, int threads, const Body& body) {
-    constexpr int kBand = 8;  // a multiple of the ray packets' 4 rows
-    if (threads <= 1) {
-        body(0, rows);
-        return;
-    }
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) {
-        pool.emplace_back([&, t] {
-            for (int y = t * kBand; y < rows; y += threads * kBand) body(y, std::min(rows, y + kBand));
-        });
-    }
-    for (std::thread& th : pool) th.join();
-}
+constexpr int kBand = 8;  // rows a thread casts at a time: a multiple of the packets' 4
 
 // Packets of 4x4 pixels: 16 rays, AVX-512's width (Embree splits them on AVX2); on the foliage
 // bench frame they cast in 25 % less time than 4x2 packets of 8.
@@ -61,6 +47,8 @@ void CameraRays(const scene::CameraIntrinsics& k, int tx, int ty, int x_end, int
         ray.flags[i] = 0;
     }
 }
+
+constexpr unsigned kCasterMask = 1, kGroundMask = 2;
 
 // What the alpha filter of a textured mesh's geometry needs: its own copies, since a cached BVH
 // may outlive the asset it was built from.
@@ -89,6 +77,22 @@ struct Blas {
     std::unique_ptr<AlphaMask> alpha;
 };
 
+// A light that casts shadows, in camera coordinates: the direction towards it, or its position.
+struct ShadowedLight {
+    bool directional;
+    Eigen::Vector3f vector;
+    cv::Mat* mask;
+};
+
+// The frame that Begin() set up for CastRows().
+struct Job {
+    const scene::FrameDescription* frame = nullptr;
+    cv::Mat* instance_ids = nullptr;
+    cv::Mat* depth_m = nullptr;
+    std::vector<ShadowedLight> lights;
+    std::atomic<int> next_band{0};  // of kBand rows
+};
+
 }  // namespace
 
 struct RayCaster::Impl {
@@ -99,7 +103,7 @@ struct RayCaster::Impl {
     RTCDevice device = nullptr;
     AssetCache<Blas> blas{[](Blas& b) { rtcReleaseScene(b.scene); }};  // bottom level, by asset id
     RTCScene top = nullptr;
-    double last_build_ms = 0;
+    Job job;
 
     void Check(const char* what) {
         if (!last_error.empty()) {
@@ -161,11 +165,8 @@ RayCaster::~RayCaster() {
 
 void RayCaster::Prepare(const scene::Asset& asset) { impl_->AssetScene(asset); }
 
-double RayCaster::last_build_ms() const { return impl_->last_build_ms; }
-
-void RayCaster::Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m, int threads) {
+void RayCaster::Begin(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m, std::vector<cv::Mat>* lit) {
     Impl& r = *impl_;
-    const auto build_start = std::chrono::steady_clock::now();
     r.blas.EndFrame();  // releases the BVHs that the previous frame did not use
     if (r.top) rtcReleaseScene(r.top);
     r.top = rtcNewScene(r.device);
@@ -174,6 +175,8 @@ void RayCaster::Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids
         const scene::Instance& inst = frame.instances[i];
         RTCGeometry g = rtcNewGeometry(r.device, RTC_GEOMETRY_TYPE_INSTANCE);
         rtcSetGeometryInstancedScene(g, r.AssetScene(*inst.asset));
+        // Shadow rays ask for casters only: the ground receives shadows and casts none.
+        rtcSetGeometryMask(g, inst.category == scene::Category::kGround ? kGroundMask : kCasterMask);
         const Eigen::Matrix<float, 3, 4> camera_from_object = (camera_from_world * inst.world_from_object).matrix().topRows<3>().cast<float>();
         rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, camera_from_object.data());
         rtcCommitGeometry(g);
@@ -182,33 +185,95 @@ void RayCaster::Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids
     }
     rtcCommitScene(r.top);
     r.Check("building the scene's top-level BVH");
-    r.last_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - build_start).count();
 
     const scene::CameraIntrinsics& k = frame.camera;
     instance_ids.create(k.height, k.width, CV_16U);
     depth_m.create(k.height, k.width, CV_32F);
-    ParallelRows(k.height, threads > 0 ? threads : r.threads, [&](int y0, int y1) {
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        alignas(64) RTCRayHit16 rh;
-        alignas(64) int valid[16];
+    Job& job = r.job;
+    job.frame = &frame;
+    job.instance_ids = &instance_ids;
+    job.depth_m = &depth_m;
+    job.lights.clear();
+    if (lit) {
+        lit->resize(std::count_if(frame.lights.begin(), frame.lights.end(), [](const scene::Light& l) { return l.shadows; }));
+        for (const scene::Light& light : frame.lights) {
+            if (!light.shadows) continue;
+            cv::Mat& mask = (*lit)[job.lights.size()];
+            mask.create(k.height, k.width, CV_8U);
+            job.lights.push_back({light.directional,
+                                  light.directional ? Eigen::Vector3f((camera_from_world.linear() * -light.direction_world.normalized()).cast<float>())
+                                                    : Eigen::Vector3f((camera_from_world * light.position_world).cast<float>()),
+                                  &mask});
+        }
+    }
+    job.next_band = 0;
+}
+
+void RayCaster::CastRows() {
+    Impl& r = *impl_;
+    const Job& job = r.job;
+    const scene::CameraIntrinsics& k = job.frame->camera;
+    RTCIntersectContext context, shadow_context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    rtcInitIntersectContext(&shadow_context);
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) RTCRay16 shadow;
+    alignas(64) int valid[16];
+    alignas(64) int hit[16];
+    for (int y0; (y0 = kBand * r.job.next_band.fetch_add(1)) < k.height;) {
+        const int y1 = std::min(k.height, y0 + kBand);
         for (int ty = y0; ty < y1; ty += kTileH) {
             for (int tx = 0; tx < k.width; tx += kTileW) {
                 CameraRays(k, tx, ty, k.width, y1, Eigen::Vector3f::Zero(), Eigen::Matrix3f::Identity(), rh.ray, valid);
                 std::fill_n(rh.hit.geomID, 16, RTC_INVALID_GEOMETRY_ID);
                 std::fill_n(rh.hit.instID[0], 16, RTC_INVALID_GEOMETRY_ID);
                 rtcIntersect16(valid, r.top, &context, &rh);
+                bool any_hit = false;
                 for (int i = 0; i < 16; ++i) {
+                    hit[i] = valid[i] && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID ? -1 : 0;
+                    any_hit |= hit[i] != 0;
                     if (!valid[i]) continue;
                     const int x = tx + i % kTileW, y = ty + i / kTileW;
-                    const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
-                    instance_ids.at<uint16_t>(y, x) = hit ? frame.instances[rh.hit.instID[0][i]].instance_id : 0;
-                    depth_m.at<float>(y, x) = hit ? rh.ray.tfar[i] : 0.0f;
+                    job.instance_ids->at<uint16_t>(y, x) = hit[i] ? job.frame->instances[rh.hit.instID[0][i]].instance_id : 0;
+                    job.depth_m->at<float>(y, x) = hit[i] ? rh.ray.tfar[i] : 0.0f;
+                }
+                // Shadow rays from each surface point, set off towards the camera by 1e-4 of its
+                // depth so that they do not hit the surface they leave.
+                for (const ShadowedLight& light : job.lights) {
+                    for (int i = 0; any_hit && i < 16; ++i) {
+                        const float back = (1.0f - 1e-4f) * (hit[i] ? rh.ray.tfar[i] : 0.0f);
+                        const Eigen::Vector3f p(back * rh.ray.dir_x[i], back * rh.ray.dir_y[i], back * rh.ray.dir_z[i]);
+                        // A point light's ray ends at the light (t = 1).
+                        const Eigen::Vector3f d = light.directional ? light.vector : Eigen::Vector3f(light.vector - p);
+                        shadow.org_x[i] = p.x(), shadow.org_y[i] = p.y(), shadow.org_z[i] = p.z();
+                        shadow.dir_x[i] = d.x(), shadow.dir_y[i] = d.y(), shadow.dir_z[i] = d.z();
+                        shadow.tnear[i] = 0.0f;
+                        shadow.tfar[i] = light.directional ? std::numeric_limits<float>::infinity() : 1.0f;
+                        shadow.time[i] = 0.0f;
+                        shadow.mask[i] = kCasterMask;
+                        shadow.id[i] = 0;
+                        shadow.flags[i] = 0;
+                    }
+                    if (any_hit) rtcOccluded16(hit, r.top, &shadow_context, &shadow);
+                    for (int i = 0; i < 16; ++i) {
+                        if (!valid[i]) continue;
+                        // Embree sets tfar = -inf on an occluded ray.
+                        light.mask->at<uint8_t>(ty + i / kTileW, tx + i % kTileW) = hit[i] && shadow.tfar[i] < 0 ? 0 : 255;
+                    }
                 }
             }
         }
-    });
+    }
+}
+
+void RayCaster::Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m, int threads) {
+    Begin(frame, instance_ids, depth_m, nullptr);
+    std::vector<std::thread> helpers;
+    for (int t = 1; t < (threads > 0 ? threads : impl_->threads); ++t) helpers.emplace_back([this] { CastRows(); });
+    CastRows();
+    for (std::thread& h : helpers) h.join();
+    impl_->Check("casting rays");
 }
 
 std::vector<Silhouette> RayCaster::FruitSilhouettes(const scene::FrameDescription& frame) {

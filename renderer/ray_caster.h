@@ -22,12 +22,18 @@ public:
     // Fills instance_ids (CV_16U) and depth_m (CV_32F) for the frame's pinhole camera, on
     // `threads` threads (0: the caster's own count).
     void Cast(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m, int threads = 0);
+    // Cast() in two steps, for threads that join when they are free: Begin builds the frame's
+    // top-level BVH and sizes the images (and, with `lit`, one CV_8U mask per light with
+    // `shadows`, in order: 255 where the light reaches the surface seen through the pixel or
+    // nothing is seen, 0 where a fruit, stalk or leaf shadows it); then any number of threads
+    // call CastRows at once, each casting rows until none is left. The images are complete when
+    // every CastRows call has returned.
+    void Begin(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m, std::vector<cv::Mat>* lit);
+    void CastRows();
     // Builds the asset's BVH now rather than at the first frame that casts it.
     void Prepare(const scene::Asset& asset);
     // The unoccluded silhouette of each fruit instance of the last Cast() frame, in order.
     std::vector<Silhouette> FruitSilhouettes(const scene::FrameDescription& frame);
-    // Milliseconds the last Cast() spent building BVHs (new assets' and the top level).
-    double last_build_ms() const;
 
 private:
     struct Impl;

@@ -155,15 +155,20 @@ RenderedFrame Renderer::DrawAndCast(const scene::FrameDescription& frame,
     out.times = {};
     StageTimes& t = out.times;
     // The ray cast runs beside the raster: llvmpipe shades on its own threads but transforms and
-    // bins every triangle on this one, and the cast fills the core that leaves idle.
+    // bins every triangle on this one, and the cast fills the core that leaves idle; this thread
+    // joins the cast when it has drawn the geometry. The lighting pass needs the cast's shadow
+    // masks.
+    Timed(t.bvh_ms, [&] { ray_caster_->Begin(frame, out.instance_ids, out.depth_m, &lit_); });
+    worker_->Beside([&] { Timed(t.ray_cast_ms, [&] { ray_caster_->CastRows(); }); },
+                    [&] {
+                        Timed(t.raster_ms, [&] { rasterizer_->DrawGeometry(frame); });
+                        ray_caster_->CastRows();
+                    });
     worker_->Beside(
         [&] {
-            Timed(t.ray_cast_ms, [&] { ray_caster_->Cast(frame, out.instance_ids, out.depth_m, /*threads=*/1); });
-            t.bvh_ms = ray_caster_->last_build_ms();
-            t.ray_cast_ms -= t.bvh_ms;
             if (silhouettes) Timed(t.silhouettes_ms, [&] { out.silhouettes = silhouettes(); });
         },
-        [&] { Timed(t.raster_ms, [&] { rasterizer_->Draw(frame, out.color_bgr, out.raster_depth_m); }); });
+        [&] { Timed(t.raster_ms, [&] { rasterizer_->Shade(frame, lit_, out.color_bgr, out.raster_depth_m); }); });
     return out;
 }
 

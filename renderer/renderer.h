@@ -1,5 +1,6 @@
 // Renders a frame description into pixel-aligned buffers: raster colour (OSMesa) and the
-// ray-cast instance map and depth (Embree) from the same camera. A camera with lens distortion
+// ray-cast instance map and depth (Embree) from the same camera, the colour shadowed by
+// ray-cast shadow rays. A camera with lens distortion
 // is rendered through renderer/distortion.h (a covering pinhole, then resampled); a frame with
 // stereo_depth gets its depth measured from the depth imager's pose by renderer/stereo_depth.h
 // and, unless the frame asks for the raw depth stream, aligned to the colour grid
@@ -41,8 +42,9 @@ public:
 private:
     RenderedFrame RenderPinhole(const scene::FrameDescription& frame, RenderedFrame reuse);
     RenderedFrame RenderThroughLens(const scene::FrameDescription& frame);
-    // Raster and ray cast of a pinhole frame at once (the cast on a second thread), then
-    // `silhouettes` (when given) on the cast's thread.
+    // Raster and ray cast of a pinhole frame at once (the cast and its shadow rays on a second
+    // thread beside the geometry pass), then `silhouettes` (when given) on the cast's thread
+    // beside the lighting pass.
     RenderedFrame DrawAndCast(const scene::FrameDescription& frame,
                               const std::function<std::vector<Silhouette>()>& silhouettes, RenderedFrame reuse = {});
     // The depth image of a frame with stereo_depth: on the colour grid, or the depth stream's.
@@ -54,6 +56,7 @@ private:
     // The thread that the ray cast runs on beside the raster: one for the renderer's life, so a
     // frame starts no thread (nor a new allocator arena).
     std::unique_ptr<Worker> worker_;
+    std::vector<cv::Mat> lit_;  // the shadow masks of the frame being drawn (RayCaster::Begin)
     // The last distorted camera's resampling maps (far dearer to build than to apply; a run has
     // one camera per thread, and one Renderer per thread).
     std::unique_ptr<DistortionResampler> lens_;

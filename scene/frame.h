@@ -29,7 +29,7 @@ struct Light {
     Eigen::Vector3d direction_world{0, 0, -1};  // directional: unit, the way the light travels
     Eigen::Vector3d position_world{0, 0, 1};     // point
     Eigen::Vector3f radiance{1, 1, 1};          // linear RGB times intensity
-    bool shadows = true;  // the raster pass shadow-maps it (renderer/rasterizer.h)
+    bool shadows = true;  // shadow rays from every pixel's surface (RayCaster::Begin)
 };
 
 // The colour camera's response, drawn per frame (renderer/color_sensor.h applies it).

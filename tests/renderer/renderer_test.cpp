@@ -369,6 +369,44 @@ TEST(RendererTest, AlphaCardIsHitOnlyWhereItsTextureCovers) {
     }
 }
 
+// Shadow rays go through a texture's holes as camera rays do, and the ground casts no shadow. A
+// half-transparent card (opaque right half) at 0.3 m before a wall at 0.5 m, the light along
+// (0.6, 0, 1): the shadow of its opaque half falls on the wall 0.12-0.17 m right of the centre
+// (x = 0.145 m: pixel 247), that of its clear half 0.07-0.12 m (x = 0.095 m: pixel 217, beside
+// the card's own image, which ends at pixel 210). Without its texture the card shadows both;
+// as a ground instance, neither.
+TEST(RendererTest, ShadowRaysPassTheHolesOfTexturesAndNotTheGround) {
+    Renderer renderer(2);
+    struct Case {
+        bool textured;
+        scene::Category category;
+        bool hole_lit, opaque_lit;
+    };
+    for (const Case& c : {Case{true, scene::Category::kFruit, true, false}, Case{false, scene::Category::kFruit, false, false},
+                          Case{false, scene::Category::kGround, true, true}}) {
+        scene::FrameDescription frame = AxisFrame();
+        frame.lights[0].direction_world = Eigen::Vector3d(0.6, 0, 1).normalized();
+        scene::Instance card = At(HalfCard(0.05, c.textured ? 21 : 22, c.textured), {0, 0, 0.3}, 1);
+        card.category = c.category;
+        frame.instances.push_back(card);
+        scene::Instance wall = At(Wall(0.5, 23), {0, 0, 0.5}, 2);
+        wall.category = scene::Category::kGround;
+        frame.instances.push_back(wall);
+        const RenderedFrame lit = renderer.Render(frame);
+        frame.lights[0].shadows = false;
+        const RenderedFrame unshadowed = renderer.Render(frame);
+        const auto grey = [](const RenderedFrame& r, int x) { return r.color_bgr.at<cv::Vec3b>(120, x)[1]; };
+        for (const auto& [x, expect_lit] : {std::pair{217, c.hole_lit}, std::pair{247, c.opaque_lit}}) {
+            ASSERT_EQ(lit.instance_ids.at<uint16_t>(120, x), 2);
+            if (expect_lit) {
+                EXPECT_NEAR(grey(lit, x), grey(unshadowed, x), 1) << "lit at " << x << " (textured " << c.textured << ")";
+            } else {
+                EXPECT_LT(grey(lit, x), 0.6 * grey(unshadowed, x)) << "in shadow at " << x << " (textured " << c.textured << ")";
+            }
+        }
+    }
+}
+
 // A 2:1 picture, red on its left half and blue on its right, behind a 4:3 frame: scaled to
 // cover (by the height), centre-cut, so the colours meet at the middle column; the ball stays
 // in front, instance ids and depth stay 0 behind; an undecodable file is bad input at the spec,
