@@ -95,10 +95,11 @@ private:
     std::thread thread_;  // last: started once the rest is set up
 };
 
-// llvmpipe gets a shading thread more than `threads`, and the casts beside it on the worker one
-// thread (DrawAndCast): the raster is the longer of the two, and the kernel shares the cores between
-// threads, not processes. Foliage bench -n 100, three alternating pairs: 14.8-15.0 -> 15.5-15.7
-// frames/s (2 threads); the single-berry and 720p benches did not change.
+// llvmpipe gets a shading thread more than `threads` (the kernel shares the cores between
+// threads, not processes); a frame's cast runs on the worker and on this thread once it has drawn
+// the geometry (DrawAndCast). The extra shading thread, measured when the cast ran on the worker
+// alone: foliage bench -n 100, three alternating pairs, 14.8-15.0 -> 15.5-15.7 frames/s (2
+// threads); with the shared cast, 16.29-16.36 without it against 16.47-16.61 (two pairs).
 Renderer::Renderer(int threads)
     : context_(std::make_unique<GlContext>(threads + 1)),
       rasterizer_(std::make_unique<Rasterizer>(*context_)),

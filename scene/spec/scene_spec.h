@@ -53,7 +53,7 @@ struct LightSpec {
     Eigen::Vector3f color{1, 1, 1};  // linear RGB
     std::optional<Scalar> temperature_k;  // tints `color` by a black body's (scene/color.h)
     Scalar intensity;                // directional: irradiance scale; point: at 1 m
-    bool shadows = true;             // shadow-mapped in the raster pass
+    bool shadows = true;             // ray-cast shadows in the RGB image
     FileLoc loc;
 };
 
