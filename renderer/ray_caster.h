@@ -1,5 +1,6 @@
 // The ray-cast pass (Embree 3): one ray through each pixel centre of the frame's camera gives
-// the instance id and z-depth of the nearest surface, and per-fruit unoccluded silhouettes.
+// the instance id and z-depth of the nearest surface, a shadow ray from that surface towards each
+// light whether the light reaches it, and per-fruit unoccluded silhouettes.
 // Units: metres. Sentinels: id 0 and depth 0 where a ray hits nothing.
 #pragma once
 
