@@ -231,7 +231,7 @@ std::vector<Silhouette> DistortionResampler::FruitSilhouettes(
             alone.camera.cx -= crop.x;
             alone.camera.cy -= crop.y;
             cv::Mat ids, depth;
-            caster.Cast(alone, ids, depth, /*threads=*/1);  // on the renderer's worker, beside the raster
+            caster.Cast(alone, ids, depth, /*threads=*/1);  // on the renderer's worker, beside the lighting pass
             int bx0 = distorted_.width, by0 = distorted_.height, bx1 = -1, by1 = -1;
             cv::Mat full = cv::Mat::zeros(distorted_.height, distorted_.width, CV_8U);
             for (int v = 0; v < distorted_.height; ++v) {

@@ -99,7 +99,8 @@ struct Gl {
     }
 };
 
-constexpr int kMaxLights = 8;
+using scene::kMaxLights;
+static_assert(kMaxLights == 8, "the lighting shader's kMaxLights");
 
 // The geometry program comes in two variants: as written, and with BERRYSYNTH_ALPHA
 // defined for meshes with a texture (scene::Mesh::texture), whose fragments take their colour from
@@ -302,7 +303,6 @@ struct Rasterizer::Impl {
     GLuint lit_masks = 0;  // GL_TEXTURE_2D_ARRAY, R8, a layer per shadowed light
     int lit_layers = 0;
     int width = 0, height = 0;
-    cv::Rect shaded;  // the lighting pass's rectangle, set by the geometry pass
     AssetCache<GpuMesh> meshes;  // by asset id
     Backdrop backdrop;
     cv::Mat rgba;
@@ -497,27 +497,7 @@ void Rasterizer::DrawGeometry(const scene::FrameDescription& frame) {
     gl.FrontFace(GL_CW);
     gl.Disable(GL_CULL_FACE);
 
-    // The lighting pass shades only the image rectangle that the instances' bounds cover (all of
-    // it when a bound reaches behind the camera).
     const Eigen::Isometry3d camera_from_world = frame.world_from_camera.inverse();
-    Eigen::AlignedBox2d drawn;
-    bool drawn_everywhere = false;
-    for (const scene::Instance& inst : frame.instances) {
-        const scene::Bounds& b = r.Upload(*inst.asset).bounds;
-        for (int i = 0; i < 8; ++i) {
-            const Eigen::Vector3d c(i & 1 ? b.max.x() : b.min.x(), i & 2 ? b.max.y() : b.min.y(), i & 4 ? b.max.z() : b.min.z());
-            const Eigen::Vector3d p = camera_from_world * (inst.world_from_object * c);
-            if (p.z() < kNearM) drawn_everywhere = true;
-            else drawn.extend(Eigen::Vector2d(k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy));
-        }
-    }
-    const cv::Rect frame_rect(0, 0, k.width, k.height);
-    r.shaded = drawn_everywhere ? frame_rect : cv::Rect();  // empty when nothing is drawn
-    if (!drawn_everywhere && !drawn.isEmpty()) {
-        const Eigen::Vector2d lo = drawn.min().cwiseMax(0.0).cwiseMin(Eigen::Vector2d(k.width, k.height)).array().floor();
-        const Eigen::Vector2d hi = drawn.max().cwiseMax(0.0).cwiseMin(Eigen::Vector2d(k.width, k.height)).array().ceil();
-        r.shaded = cv::Rect(cv::Point(static_cast<int>(lo.x()), static_cast<int>(lo.y())), cv::Point(static_cast<int>(hi.x()) + 1, static_cast<int>(hi.y()) + 1)) & frame_rect;
-    }
 
     // Geometry pass.
     gl.BindFramebuffer(GL_FRAMEBUFFER, r.geometry_fbo);
@@ -635,8 +615,28 @@ void Rasterizer::Shade(const scene::FrameDescription& frame, const std::vector<c
         gl.Uniform3fv(loc(("light_radiance" + index).c_str()), 1, l.radiance.data());
     }
     gl.BindVertexArray(r.empty_vao);
+    // The lighting pass shades only the image rectangle that the instances' bounds cover (all of
+    // it when a bound reaches behind the camera).
+    Eigen::AlignedBox2d drawn;
+    bool drawn_everywhere = false;
+    for (const scene::Instance& inst : frame.instances) {
+        const scene::Bounds& b = r.Upload(*inst.asset).bounds;
+        for (int i = 0; i < 8; ++i) {
+            const Eigen::Vector3d c(i & 1 ? b.max.x() : b.min.x(), i & 2 ? b.max.y() : b.min.y(), i & 4 ? b.max.z() : b.min.z());
+            const Eigen::Vector3d p = camera_from_world * (inst.world_from_object * c);
+            if (p.z() < kNearM) drawn_everywhere = true;
+            else drawn.extend(Eigen::Vector2d(k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy));
+        }
+    }
+    const cv::Rect frame_rect(0, 0, k.width, k.height);
+    cv::Rect shaded = drawn_everywhere ? frame_rect : cv::Rect();  // empty when nothing is drawn
+    if (!drawn_everywhere && !drawn.isEmpty()) {
+        const Eigen::Vector2d lo = drawn.min().cwiseMax(0.0).cwiseMin(Eigen::Vector2d(k.width, k.height)).array().floor();
+        const Eigen::Vector2d hi = drawn.max().cwiseMax(0.0).cwiseMin(Eigen::Vector2d(k.width, k.height)).array().ceil();
+        shaded = cv::Rect(cv::Point(static_cast<int>(lo.x()), static_cast<int>(lo.y())), cv::Point(static_cast<int>(hi.x()) + 1, static_cast<int>(hi.y()) + 1)) & frame_rect;
+    }
     gl.Enable(GL_SCISSOR_TEST);
-    gl.Scissor(r.shaded.x, r.shaded.y, r.shaded.width, r.shaded.height);
+    gl.Scissor(shaded.x, shaded.y, shaded.width, shaded.height);
     gl.DrawArrays(GL_TRIANGLES, 0, 3);
     gl.Disable(GL_SCISSOR_TEST);
     r.CheckGl("lighting pass");

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <thread>
 
@@ -26,6 +27,19 @@ constexpr int kBand = 8;  // rows a thread casts at a time: a multiple of the pa
 // bench frame they cast in 25 % less time than 4x2 packets of 8.
 constexpr int kTileW = 4, kTileH = 4;
 
+// Sets lane i of `ray`: from `origin` along `direction` up to t = far, seeing the geometry whose
+// mask shares a bit with `mask`.
+void SetRay(RTCRay16& ray, int i, const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float far, unsigned mask) {
+    ray.org_x[i] = origin.x(), ray.org_y[i] = origin.y(), ray.org_z[i] = origin.z();
+    ray.dir_x[i] = direction.x(), ray.dir_y[i] = direction.y(), ray.dir_z[i] = direction.z();
+    ray.tnear[i] = 0.0f;
+    ray.tfar[i] = far;
+    ray.time[i] = 0.0f;
+    ray.mask[i] = mask;
+    ray.id[i] = 0;
+    ray.flags[i] = 0;
+}
+
 // Fills `ray` with the camera rays through the tile of pixels at (tx, ty), those inside
 // [x_end, y_end) valid, in coordinates where the camera centre is `origin` and its axes the
 // columns of `rotation`. Directions have camera z = 1, so a hit's t is its z-depth.
@@ -35,14 +49,7 @@ void CameraRays(const scene::CameraIntrinsics& k, int tx, int ty, int x_end, int
         const int x = tx + i % kTileW, y = ty + i / kTileW;
         valid[i] = x < x_end && y < y_end ? -1 : 0;
         const Eigen::Vector3f d = rotation * Eigen::Vector3f(static_cast<float>((x - k.cx) / k.fx), static_cast<float>((y - k.cy) / k.fy), 1.0f);
-        ray.org_x[i] = origin.x(), ray.org_y[i] = origin.y(), ray.org_z[i] = origin.z();
-        ray.dir_x[i] = d.x(), ray.dir_y[i] = d.y(), ray.dir_z[i] = d.z();
-        ray.tnear[i] = 0.0f;
-        ray.tfar[i] = std::numeric_limits<float>::infinity();
-        ray.time[i] = 0.0f;
-        ray.mask[i] = 0xFFFFFFFF;
-        ray.id[i] = 0;
-        ray.flags[i] = 0;
+        SetRay(ray, i, origin, d, std::numeric_limits<float>::infinity(), 0xFFFFFFFF);
     }
 }
 
@@ -193,8 +200,10 @@ void RayCaster::Begin(const scene::FrameDescription& frame, cv::Mat& instance_id
     job.depth_m = &depth_m;
     job.lights.clear();
     if (lit) {
-        lit->resize(std::count_if(frame.lights.begin(), frame.lights.end(), [](const scene::Light& l) { return l.shadows; }));
-        for (const scene::Light& light : frame.lights) {
+        // The lights the lighting pass shades.
+        const auto lights = std::span(frame.lights).first(std::min<size_t>(scene::kMaxLights, frame.lights.size()));
+        lit->resize(std::count_if(lights.begin(), lights.end(), [](const scene::Light& l) { return l.shadows; }));
+        for (const scene::Light& light : lights) {
             if (!light.shadows) continue;
             cv::Mat& mask = (*lit)[job.lights.size()];
             mask.create(k.height, k.width, CV_8U);
@@ -228,32 +237,28 @@ void RayCaster::CastRows() {
                 std::fill_n(rh.hit.instID[0], 16, RTC_INVALID_GEOMETRY_ID);
                 rtcIntersect16(valid, r.top, &context, &rh);
                 bool any_hit = false;
+                // Where each ray hit, set back towards the camera by 1e-4 of its depth so that a
+                // shadow ray from there does not hit the surface it leaves.
+                Eigen::Vector3f surface[16];
                 for (int i = 0; i < 16; ++i) {
                     hit[i] = valid[i] && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID ? -1 : 0;
                     any_hit |= hit[i] != 0;
+                    const float back = hit[i] ? (1.0f - 1e-4f) * rh.ray.tfar[i] : 0.0f;
+                    surface[i] = back * Eigen::Vector3f(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]);
                     if (!valid[i]) continue;
                     const int x = tx + i % kTileW, y = ty + i / kTileW;
                     job.instance_ids->at<uint16_t>(y, x) = hit[i] ? job.frame->instances[rh.hit.instID[0][i]].instance_id : 0;
                     job.depth_m->at<float>(y, x) = hit[i] ? rh.ray.tfar[i] : 0.0f;
                 }
-                // Shadow rays from each surface point, set off towards the camera by 1e-4 of its
-                // depth so that they do not hit the surface they leave.
                 for (const ShadowedLight& light : job.lights) {
-                    for (int i = 0; any_hit && i < 16; ++i) {
-                        const float back = (1.0f - 1e-4f) * (hit[i] ? rh.ray.tfar[i] : 0.0f);
-                        const Eigen::Vector3f p(back * rh.ray.dir_x[i], back * rh.ray.dir_y[i], back * rh.ray.dir_z[i]);
-                        // A point light's ray ends at the light (t = 1).
-                        const Eigen::Vector3f d = light.directional ? light.vector : Eigen::Vector3f(light.vector - p);
-                        shadow.org_x[i] = p.x(), shadow.org_y[i] = p.y(), shadow.org_z[i] = p.z();
-                        shadow.dir_x[i] = d.x(), shadow.dir_y[i] = d.y(), shadow.dir_z[i] = d.z();
-                        shadow.tnear[i] = 0.0f;
-                        shadow.tfar[i] = light.directional ? std::numeric_limits<float>::infinity() : 1.0f;
-                        shadow.time[i] = 0.0f;
-                        shadow.mask[i] = kCasterMask;
-                        shadow.id[i] = 0;
-                        shadow.flags[i] = 0;
+                    if (any_hit) {
+                        for (int i = 0; i < 16; ++i) {
+                            // A point light's ray ends at the light (t = 1).
+                            if (light.directional) SetRay(shadow, i, surface[i], light.vector, std::numeric_limits<float>::infinity(), kCasterMask);
+                            else SetRay(shadow, i, surface[i], light.vector - surface[i], 1.0f, kCasterMask);
+                        }
+                        rtcOccluded16(hit, r.top, &shadow_context, &shadow);
                     }
-                    if (any_hit) rtcOccluded16(hit, r.top, &shadow_context, &shadow);
                     for (int i = 0; i < 16; ++i) {
                         if (!valid[i]) continue;
                         // Embree sets tfar = -inf on an occluded ray.

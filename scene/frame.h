@@ -24,6 +24,9 @@ struct Instance {
     Category category = Category::kFruit;
 };
 
+// Lights a frame can have: the lighting shader's fixed arrays. A spec with more is refused.
+inline constexpr int kMaxLights = 8;
+
 struct Light {
     bool directional = true;
     Eigen::Vector3d direction_world{0, 0, -1};  // directional: unit, the way the light travels
@@ -57,7 +60,7 @@ struct FrameDescription {
     std::optional<BackgroundImage> background_image;
     Eigen::Vector3f ambient_sky{0, 0, 0};
     Eigen::Vector3f ambient_ground{0, 0, 0};
-    std::vector<Light> lights;
+    std::vector<Light> lights;  // the renderer lights and shadows the first kMaxLights
     std::optional<ColorSensor> color_sensor;  // absent: the shaded colour as it is
     std::vector<Instance> instances;
     // Set when the depth goes through the RealSense stereo model (sensor.depth_noise): the depth

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "scene/color.h"
+#include "scene/frame.h"
 #include "scene/spec/scene_spec.h"
 #include "scene/spec/sweep_spec.h"
 
@@ -738,6 +739,9 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
     if (root["ambient"]) spec.ambient = ReadAmbient(r, root["ambient"]);
     if (const YAML::Node lights = root["lights"]) {
         if (!lights.IsSequence()) r.Fail(lights, "lights must be a list of lights, each starting with '- '");
+        if (lights.size() > kMaxLights) {
+            r.Fail(lights, std::to_string(lights.size()) + " lights: the renderer shades at most " + std::to_string(kMaxLights) + "; keep the brightest");
+        }
         spec.lights.clear();
         for (const auto& l : lights) spec.lights.push_back(ReadLight(r, l));
     }

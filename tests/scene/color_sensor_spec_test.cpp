@@ -102,6 +102,12 @@ TEST(ColorSensorSpecTest, BadValuesAreErrorsAtTheirPlace) {
     EXPECT_EQ(ErrorOf(Spec("lights:\n  - {type: directional, direction: [0, 0, -1], shadows: yes}\n")), "8:57: lights[].shadows must be true or false");
     EXPECT_EQ(ErrorOf(Spec("lights:\n  - {type: directional, direction: [0, 0, -1], temperature_k: 1000}\n")),
               "8:63: lights[].temperature_k must lie in [2000, 15000], not 1000");
+    std::string nine = "lights:\n";
+    for (int i = 0; i < 9; ++i) nine += "  - {type: directional, direction: [0, 0, -1]}\n";
+    EXPECT_EQ(ErrorOf(Spec(nine)), "8:3: 9 lights: the renderer shades at most 8; keep the brightest");
+    std::string eight = "lights:\n";
+    for (int i = 0; i < 8; ++i) eight += "  - {type: directional, direction: [0, 0, -1]}\n";
+    EXPECT_EQ(ParseSceneSpec(Spec(eight), Name()).lights.size(), 8u);
 }
 
 }  // namespace
