@@ -216,9 +216,10 @@ uniform vec3 ambient_sky;
 uniform vec3 ambient_ground;
 uniform vec3 up_cam;
 uniform vec3 gain_rgb;
-// ambient.environment (scene/environment.h): the panorama where nothing was drawn and its
-// ambient light on surfaces, in place of the hemisphere's.
-uniform bool has_environment;
+// ambient.environment (scene/environment.h), in the variant with BERRYSYNTH_ENVIRONMENT: the
+// panorama where nothing was drawn and its ambient light on surfaces, in place of the
+// hemisphere's.
+#ifdef BERRYSYNTH_ENVIRONMENT
 uniform sampler2D environment_map;  // SRGB8, mipmapped: fetches give linear colour
 uniform float environment_lod;      // the mip level whose texels match the pixels at the centre
 uniform mat3 environment_from_camera;  // the panorama's frame: world, its rotation about +Z undone
@@ -239,6 +240,7 @@ vec3 EnvironmentAmbient(vec3 n_cam) {
     for (int k = 0; k < 9; ++k) e += environment_sh[k] * b[k];
     return max(e, vec3(0.0));
 }
+#endif
 vec3 ToSrgb(vec3 c) {
     c = clamp(c, 0.0, 1.0);
     return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
@@ -248,8 +250,12 @@ void main() {
     uvec4 g = texelFetch(gbuffer, px, 0);
     float z = uintBitsToFloat(g.x);
     if (z <= 0.0) {
+#ifdef BERRYSYNTH_ENVIRONMENT
         vec3 ray = vec3((vec2(px) - intrinsics.zw) / intrinsics.xy, 1.0);
-        out_color = has_environment ? vec4(ToSrgb(EnvironmentRadiance(ray) * gain_rgb), 1.0) : vec4(0.0);
+        out_color = vec4(ToSrgb(EnvironmentRadiance(ray) * gain_rgb), 1.0);
+#else
+        out_color = vec4(0.0);
+#endif
         return;
     }
     // Pixel (u, v) is drawn at window coordinates (u + 0.5, v + 0.5).
@@ -264,9 +270,12 @@ void main() {
     n = normalize(n);
     float roughness = float(g.w >> 24) / 255.0;
     vec3 v = normalize(-p_cam);
+#ifdef BERRYSYNTH_ENVIRONMENT
+    vec3 c = albedo * EnvironmentAmbient(n);
+#else
     float hemi = 0.5 + 0.5 * dot(n, up_cam);
     vec3 c = albedo * mix(ambient_ground, ambient_sky, hemi);
-    if (has_environment) c = albedo * EnvironmentAmbient(n);
+#endif
     float a = max(roughness * roughness, 1e-3);
     float a2 = a * a;
     float k = (roughness + 1.0) * (roughness + 1.0) / 8.0;  // Karis' k for analytic lights
@@ -322,7 +331,9 @@ struct Rasterizer::Impl {
     GlContext& context;
     Gl gl;
     GLuint geometry_program[2] = {};  // plain, BERRYSYNTH_ALPHA
-    GLuint lighting_program = 0;
+    // Plain and BERRYSYNTH_ENVIRONMENT: llvmpipe runs both sides of a branch on a uniform, so
+    // the panorama's lookups would cost every frame without one.
+    GLuint lighting_program[2] = {};
     GLuint empty_vao = 0;  // the lighting pass's triangle has no vertex data
     // The geometry pass draws into the G-buffer texture (kGeometryFragmentShader) and a depth
     // buffer; the lighting pass reads it and draws the colour.
@@ -352,11 +363,11 @@ struct Rasterizer::Impl {
         if (e != GL_NO_ERROR) ThrowIo(std::string("OpenGL error ") + std::to_string(e) + " in " + what);
     }
 
-    // With `alpha`, BERRYSYNTH_ALPHA is defined after the source's #version line.
-    GLuint Compile(GLenum type, const char* source, bool alpha) {
+    // `define` (a variant's "#define NAME\n", or "") goes after the source's #version line.
+    GLuint Compile(GLenum type, const char* source, const char* define) {
         const GLuint s = gl.CreateShader(type);
         const char* version_end = std::strchr(source, '\n') + 1;
-        const char* parts[3] = {source, alpha ? "#define BERRYSYNTH_ALPHA\n" : "", version_end};
+        const char* parts[3] = {source, define, version_end};
         const GLint lengths[3] = {static_cast<GLint>(version_end - source), -1, -1};
         gl.ShaderSource(s, 3, parts, lengths);
         gl.CompileShader(s);
@@ -370,9 +381,9 @@ struct Rasterizer::Impl {
         return s;
     }
 
-    GLuint Link(const char* vertex_source, const char* fragment_source, bool alpha = false) {
-        const GLuint vs = Compile(GL_VERTEX_SHADER, vertex_source, alpha);
-        const GLuint fs = Compile(GL_FRAGMENT_SHADER, fragment_source, alpha);
+    GLuint Link(const char* vertex_source, const char* fragment_source, const char* define) {
+        const GLuint vs = Compile(GL_VERTEX_SHADER, vertex_source, define);
+        const GLuint fs = Compile(GL_FRAGMENT_SHADER, fragment_source, define);
         const GLuint p = gl.CreateProgram();
         gl.AttachShader(p, vs);
         gl.AttachShader(p, fs);
@@ -407,15 +418,12 @@ struct Rasterizer::Impl {
         return environment_texture;
     }
 
-    // The environment's uniforms; none without one.
+    // The environment variant's own uniforms.
     void SetEnvironment(const scene::FrameDescription& frame, const Eigen::Isometry3d& camera_from_world) {
-        const auto loc = [&](const char* name) { return gl.GetUniformLocation(lighting_program, name); };
-        // A unit of its own even when unused: two sampler types on one unit fail the draw.
-        constexpr GLuint kEnvironmentUnit = 2;
-        gl.Uniform1i(loc("environment_map"), kEnvironmentUnit);
-        gl.Uniform1i(loc("has_environment"), frame.environment.has_value());
-        if (!frame.environment) return;
         const scene::FrameDescription::Environment& e = *frame.environment;
+        const auto loc = [&](const char* name) { return gl.GetUniformLocation(lighting_program[true], name); };
+        constexpr GLuint kEnvironmentUnit = 2;  // apart from the other samplers' units
+        gl.Uniform1i(loc("environment_map"), kEnvironmentUnit);
         gl.BindTextureUnit(kEnvironmentUnit, EnvironmentTexture(e.panorama));
         // A pixel at the centre spans 1 / fx radians, a texel 2 pi / width: the level that
         // matches them, fixed for the frame (a level from screen derivatives would jump to the
@@ -540,9 +548,13 @@ struct Rasterizer::Impl {
 
 Rasterizer::Rasterizer(GlContext& context) : impl_(std::make_unique<Impl>(context)) {
     for (const bool alpha : {false, true}) {
-        impl_->geometry_program[alpha] = impl_->Link(kVertexShader, kGeometryFragmentShader, alpha);
+        impl_->geometry_program[alpha] =
+            impl_->Link(kVertexShader, kGeometryFragmentShader, alpha ? "#define BERRYSYNTH_ALPHA\n" : "");
     }
-    impl_->lighting_program = impl_->Link(kLightingVertexShader, kLightingFragmentShader);
+    for (const bool environment : {false, true}) {
+        impl_->lighting_program[environment] = impl_->Link(kLightingVertexShader, kLightingFragmentShader,
+                                                           environment ? "#define BERRYSYNTH_ENVIRONMENT\n" : "");
+    }
     impl_->gl.CreateVertexArrays(1, &impl_->empty_vao);
 }
 
@@ -553,7 +565,7 @@ Rasterizer::~Rasterizer() {
     if (impl_->lit_masks) gl.DeleteTextures(1, &impl_->lit_masks);
     if (impl_->environment_texture) gl.DeleteTextures(1, &impl_->environment_texture);
     for (int alpha = 0; alpha < 2; ++alpha) gl.DeleteProgram(impl_->geometry_program[alpha]);
-    gl.DeleteProgram(impl_->lighting_program);
+    for (int environment = 0; environment < 2; ++environment) gl.DeleteProgram(impl_->lighting_program[environment]);
 }
 
 void Rasterizer::Prepare(const scene::Asset& asset) {
@@ -656,8 +668,9 @@ void Rasterizer::Shade(const scene::FrameDescription& frame, const std::vector<c
     // Lighting pass.
     gl.BindFramebuffer(GL_FRAMEBUFFER, r.lighting_fbo);
     gl.Disable(GL_DEPTH_TEST);
-    gl.UseProgram(r.lighting_program);
-    const auto loc = [&](const char* name) { return gl.GetUniformLocation(r.lighting_program, name); };
+    const GLuint program = r.lighting_program[frame.environment.has_value()];
+    gl.UseProgram(program);
+    const auto loc = [&](const char* name) { return gl.GetUniformLocation(program, name); };
     gl.BindTextureUnit(1, r.gbuffer);
     gl.Uniform1i(loc("gbuffer"), 1);
     const float intrinsics[4] = {static_cast<float>(k.fx), static_cast<float>(k.fy), static_cast<float>(k.cx), static_cast<float>(k.cy)};
@@ -668,7 +681,7 @@ void Rasterizer::Shade(const scene::FrameDescription& frame, const std::vector<c
     gl.Uniform3fv(loc("ambient_ground"), 1, frame.ambient_ground.data());
     const Eigen::Vector3f gain = frame.color_sensor ? frame.color_sensor->gain_rgb : Eigen::Vector3f::Ones();
     gl.Uniform3fv(loc("gain_rgb"), 1, gain.data());
-    r.SetEnvironment(frame, camera_from_world);
+    if (frame.environment) r.SetEnvironment(frame, camera_from_world);
     const int light_count = std::min<int>(kMaxLights, static_cast<int>(frame.lights.size()));
     gl.Uniform1i(loc("light_count"), light_count);
     GLint lit_layer[kMaxLights];
