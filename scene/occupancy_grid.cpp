@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "scene/error.h"
 
@@ -39,39 +40,51 @@ std::vector<Sphere> CoveringSpheres(const Mesh& mesh) {
 
 OccupancyGrid::OccupancyGrid(const Mesh& mesh, float cell_m) : cell_m_(cell_m) {
     BERRYSYNTH_CHECK(cell_m > 0);
-    for (const Eigen::Vector3i& t : mesh.triangles) {
-        const Eigen::Vector3f& a = mesh.positions[t[0]];
-        const Eigen::Vector3f& b = mesh.positions[t[1]];
-        const Eigen::Vector3f& c = mesh.positions[t[2]];
-        for (const Eigen::Vector3f& p : {a, b, c, Eigen::Vector3f(0.5f * (a + b)), Eigen::Vector3f(0.5f * (b + c)),
-                                         Eigen::Vector3f(0.5f * (c + a)), Eigen::Vector3f((a + b + c) / 3)}) {
-            occupied_.insert(Key(Cell(p)));
+    const auto for_each_cell = [&](const auto& use) {
+        for (const Eigen::Vector3i& t : mesh.triangles) {
+            const Eigen::Vector3f& a = mesh.positions[t[0]];
+            const Eigen::Vector3f& b = mesh.positions[t[1]];
+            const Eigen::Vector3f& c = mesh.positions[t[2]];
+            for (const Eigen::Vector3f& p : {a, b, c, Eigen::Vector3f(0.5f * (a + b)), Eigen::Vector3f(0.5f * (b + c)),
+                                             Eigen::Vector3f(0.5f * (c + a)), Eigen::Vector3f((a + b + c) / 3)}) {
+                use(Cell(p));
+            }
         }
-    }
+    };
+    if (mesh.triangles.empty()) return;
+    Eigen::Vector3i lo = Eigen::Vector3i::Constant(std::numeric_limits<int>::max());
+    Eigen::Vector3i hi = Eigen::Vector3i::Constant(std::numeric_limits<int>::min());
+    for_each_cell([&](const Eigen::Vector3i& cell) {
+        lo = lo.cwiseMin(cell);
+        hi = hi.cwiseMax(cell);
+    });
+    lo_ = lo;
+    size_ = hi - lo + Eigen::Vector3i::Ones();
+    occupied_.assign(static_cast<size_t>(size_.x()) * size_.y() * size_.z(), false);
+    for_each_cell([&](const Eigen::Vector3i& cell) {
+        const Eigen::Vector3i i = cell - lo_;
+        occupied_[(static_cast<size_t>(i.z()) * size_.y() + i.y()) * size_.x() + i.x()] = true;
+    });
 }
 
 bool OccupancyGrid::IntersectsSphere(const Eigen::Vector3f& centre, float radius_m) const {
-    const Eigen::Vector3i lo = Cell(centre.array() - radius_m);
-    const Eigen::Vector3i hi = Cell(centre.array() + radius_m);
-    for (int x = lo.x(); x <= hi.x(); ++x) {
+    // Cells outside the box are empty.
+    const Eigen::Vector3i lo = Cell(centre.array() - radius_m).cwiseMax(lo_);
+    const Eigen::Vector3i hi = Cell(centre.array() + radius_m).cwiseMin(lo_ + size_ - Eigen::Vector3i::Ones());
+    for (int z = lo.z(); z <= hi.z(); ++z) {
         for (int y = lo.y(); y <= hi.y(); ++y) {
-            for (int z = lo.z(); z <= hi.z(); ++z) {
+            const size_t row = (static_cast<size_t>(z - lo_.z()) * size_.y() + (y - lo_.y())) * size_.x();
+            for (int x = lo.x(); x <= hi.x(); ++x) {
                 // The cell's nearest point to the centre decides whether it overlaps the sphere.
                 const Eigen::Vector3f cell_lo = Eigen::Vector3f(x, y, z) * cell_m_;
                 const Eigen::Vector3f cell_hi = cell_lo + Eigen::Vector3f::Constant(cell_m_);
                 const Eigen::Vector3f nearest = centre.cwiseMax(cell_lo).cwiseMin(cell_hi);
                 if ((nearest - centre).squaredNorm() > radius_m * radius_m) continue;
-                if (occupied_.count(Key({x, y, z}))) return true;
+                if (occupied_[row + (x - lo_.x())]) return true;
             }
         }
     }
     return false;
-}
-
-uint64_t OccupancyGrid::Key(const Eigen::Vector3i& cell) {
-    // 21 bits per axis: ±1 M cells, ±5 km at 5 mm.
-    const auto part = [](int v) { return static_cast<uint64_t>(v + (1 << 20)) & 0x1FFFFF; };
-    return part(cell.x()) | part(cell.y()) << 21 | part(cell.z()) << 42;
 }
 
 Eigen::Vector3i OccupancyGrid::Cell(const Eigen::Vector3f& p) const {

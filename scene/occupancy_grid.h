@@ -3,8 +3,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <cstdint>
-#include <unordered_set>
 #include <vector>
 
 #include "scene/mesh.h"
@@ -33,11 +31,13 @@ public:
     bool IntersectsSphere(const Eigen::Vector3f& centre, float radius_m) const;
 
 private:
-    static uint64_t Key(const Eigen::Vector3i& cell);
     Eigen::Vector3i Cell(const Eigen::Vector3f& p) const;
 
     float cell_m_;
-    std::unordered_set<uint64_t> occupied_;
+    // One bit per cell of the box that holds every occupied cell (x fastest): a lookup is an
+    // index, not a hash (the placement test asks for thousands of cells a frame).
+    Eigen::Vector3i lo_ = Eigen::Vector3i::Zero(), size_ = Eigen::Vector3i::Zero();
+    std::vector<bool> occupied_;
 };
 
 }  // namespace berrysynth::scene
