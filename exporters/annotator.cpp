@@ -1,5 +1,6 @@
 #include "exporters/annotator.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "scene/error.h"
@@ -9,6 +10,34 @@ namespace berrysynth::exporters {
 namespace {
 
 std::array<double, 3> ToArray(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// A fruit annotation's pose and record (DATASET.md's fruit keys).
+FruitLabel FruitLabelOf(const scene::FrameDescription& frame, const scene::Instance& inst,
+                        const Eigen::Isometry3d& camera_from_object, const Eigen::Vector3d& stem_cam,
+                        const Eigen::Vector3d& tip_cam) {
+    const scene::Asset& asset = *inst.asset;
+    FruitLabel f;
+    const Eigen::Vector3d v = (tip_cam - stem_cam).normalized();
+    f.stem_to_tip = ToArray(v);
+    f.stem_to_tip_world = ToArray((frame.world_from_camera.linear() * v).normalized());
+    f.azimuth_deg = scene::AzimuthDeg(v);
+    f.elevation_deg = scene::ElevationDeg(v);
+    f.stem_cam = ToArray(stem_cam);
+    f.tip_cam = ToArray(tip_cam);
+    const Eigen::Matrix3d r = camera_from_object.linear();
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) f.cam_R_m2c[3 * i + j] = r(i, j);
+    }
+    f.cam_t_m2c = ToArray(camera_from_object.translation() * 1000.0);
+    f.model_size_m = ToArray(scene::ComputeBounds(asset.mesh).Size().cast<double>());
+    f.asset = asset.name;
+    f.length_m = asset.fruit.length_m;
+    f.width_m = asset.fruit.width_m;
+    f.labels = asset.fruit.labels;
+    f.numbers = asset.fruit.numbers;
+    f.numbers.insert(f.numbers.end(), inst.numbers.begin(), inst.numbers.end());
+    return f;
+}
 
 }  // namespace
 
@@ -33,8 +62,8 @@ cv::Mat QuantiseDepth(const cv::Mat& depth_m, double unit_m) {
     return out;
 }
 
-bool SeenFirst(const renderer::KeypointHit& hit, uint16_t fruit_id, uint16_t peduncle_id) {
-    const bool own = hit.instance_id != 0 && (hit.instance_id == fruit_id || hit.instance_id == peduncle_id);
+bool SeenFirst(const renderer::KeypointHit& hit, uint16_t id, uint16_t part_id) {
+    const bool own = hit.instance_id != 0 && (hit.instance_id == id || hit.instance_id == part_id);
     return own && std::abs(hit.hit_m - hit.point_m) <= kKeypointDepthToleranceM;
 }
 
@@ -88,9 +117,10 @@ std::vector<double> FruitVisibleFractions(const scene::FrameDescription& frame,
     std::vector<double> out;
     size_t silhouette = 0;
     for (const scene::Instance& inst : frame.instances) {
-        if (inst.category != scene::Category::kFruit) continue;
+        if (!scene::Annotated(inst.category)) continue;
         const renderer::Silhouette& s = rendered.silhouettes[silhouette++];
         BERRYSYNTH_CHECK(s.instance_id == inst.instance_id);
+        if (inst.category != scene::Category::kFruit) continue;
         // The silhouette's count stands in for the amodal area here: what occlusion targets were
         // tuned on, and it differs from the written visib_fract only at rare edge pixels.
         const int64_t visible = pixels[inst.instance_id];
@@ -126,65 +156,70 @@ FrameRecord Annotate(const scene::FrameDescription& frame, const renderer::Rende
 
     const Eigen::Isometry3d camera_from_world = frame.world_from_camera.inverse();
     std::unordered_map<uint16_t, Rle> masks = EncodeLabels(rendered.instance_ids);
-    std::unordered_map<uint16_t, uint16_t> peduncle_of;  // fruit instance id -> its peduncle's
+    // images[].instances: every id the map holds, ascending.
+    for (const scene::Instance& inst : frame.instances) {
+        if (!masks.contains(inst.instance_id)) continue;
+        im.instances.push_back({inst.instance_id, static_cast<int>(inst.category), inst.fruit_instance_id});
+    }
+    std::sort(im.instances.begin(), im.instances.end(),
+              [](const InstanceRecord& a, const InstanceRecord& b) { return a.instance_id < b.instance_id; });
+    // A fruit's own parts: its peduncle (fruit instance id -> the peduncle's), and back.
+    std::unordered_map<uint16_t, uint16_t> peduncle_of;
     for (const scene::Instance& inst : frame.instances) {
         if (inst.category == scene::Category::kPeduncle) peduncle_of[inst.fruit_instance_id] = inst.instance_id;
     }
-    size_t silhouette = 0;
+    std::unordered_map<uint16_t, int64_t> annotation_of;  // fruit instance id -> its annotation id
+    size_t annotated = 0;
     for (size_t k = 0; k < frame.instances.size(); ++k) {
         const scene::Instance& inst = frame.instances[k];
-        if (inst.category != scene::Category::kFruit) continue;
-        const std::array<renderer::KeypointHit, 2>& hits = rendered.keypoint_hits[silhouette];
-        const renderer::Silhouette& s = rendered.silhouettes[silhouette++];
-        BERRYSYNTH_CHECK(s.instance_id == inst.instance_id && inst.asset->axis.has_value());
+        if (!scene::Annotated(inst.category)) continue;
+        const std::vector<renderer::KeypointHit>& hits = rendered.keypoint_hits[annotated];
+        const renderer::Silhouette& s = rendered.silhouettes[annotated++];
+        BERRYSYNTH_CHECK(s.instance_id == inst.instance_id);
         const auto mask = masks.find(inst.instance_id);
-        if (mask == masks.end()) continue;  // COCO has no empty masks: a hidden fruit gets no label
+        if (mask == masks.end()) continue;  // COCO has no empty masks: a hidden instance gets no label
         AnnotationRecord a;
         a.segmentation = std::move(mask->second);
         a.area = a.segmentation.Area();
         a.id = frame.frame_index * kAnnotationIdStride + static_cast<int64_t>(k) + 1;
         a.image_id = im.id;
-        a.category_id = static_cast<int>(scene::Category::kFruit);
+        a.category_id = static_cast<int>(inst.category);
         a.instance_id = inst.instance_id;
         const cv::Rect box = *a.segmentation.Bbox();
         a.bbox = {box.x, box.y, box.width, box.height};
         // The visible mask lies inside the silhouette, up to the rare pixel where the ray cast
-        // of the whole scene and of the fruit alone round differently at an edge: the amodal
+        // of the whole scene and of the instance alone round differently at an edge: the amodal
         // mask is their union, so that area <= area_amodal always.
         const cv::Rect amodal = s.pixel_count > 0 ? (s.bbox | box) : box;
         a.bbox_amodal = {amodal.x, amodal.y, amodal.width, amodal.height};
         a.area_amodal = AmodalArea(rendered.instance_ids, inst.instance_id, box, s);
         a.visib_fract = VisibleFraction(a.area, a.area_amodal);
 
-        const scene::Asset& asset = *inst.asset;
+        // Keypoints in the camera frame; a fruit's own part is its peduncle, a peduncle's its fruit.
         const Eigen::Isometry3d camera_from_object = camera_from_world * inst.world_from_object;
-        const Eigen::Vector3d stem_cam = camera_from_object * asset.axis->stem.cast<double>();
-        const Eigen::Vector3d tip_cam = camera_from_object * asset.axis->tip.cast<double>();
-        FruitLabel f;
-        const Eigen::Vector3d v = (tip_cam - stem_cam).normalized();
-        f.stem_to_tip = ToArray(v);
-        f.stem_to_tip_world = ToArray((frame.world_from_camera.linear() * v).normalized());
-        f.azimuth_deg = scene::AzimuthDeg(v);
-        f.elevation_deg = scene::ElevationDeg(v);
-        f.stem_cam = ToArray(stem_cam);
-        f.tip_cam = ToArray(tip_cam);
-        const Eigen::Matrix3d r = camera_from_object.linear();
-        for (int i = 0; i < 3; ++i) {
-            for (int j = 0; j < 3; ++j) f.cam_R_m2c[3 * i + j] = r(i, j);
-        }
-        f.cam_t_m2c = ToArray(camera_from_object.translation() * 1000.0);
-        f.model_size_m = ToArray(scene::ComputeBounds(asset.mesh).Size().cast<double>());
-        f.asset = asset.name;
-        f.length_m = asset.fruit.length_m;
-        f.width_m = asset.fruit.width_m;
-        f.labels = asset.fruit.labels;
-        f.numbers = asset.fruit.numbers;
-        f.numbers.insert(f.numbers.end(), inst.numbers.begin(), inst.numbers.end());
-        a.fruit = f;
+        std::vector<Eigen::Vector3d> points;
+        for (const Eigen::Vector3f& p : scene::ModelKeypoints(inst)) points.push_back(camera_from_object * p.cast<double>());
+        const bool fruit = inst.category == scene::Category::kFruit;
+        BERRYSYNTH_CHECK(points.size() == (fruit ? 2u : 3u));
         const auto peduncle = peduncle_of.find(inst.instance_id);
-        const uint16_t peduncle_id = peduncle == peduncle_of.end() ? 0 : peduncle->second;
-        a.keypoints[0] = MakeKeypoint(im, stem_cam, SeenFirst(hits[0], inst.instance_id, peduncle_id));
-        a.keypoints[1] = MakeKeypoint(im, tip_cam, SeenFirst(hits[1], inst.instance_id, peduncle_id));
+        const uint16_t own_part = fruit ? (peduncle == peduncle_of.end() ? 0 : peduncle->second) : inst.fruit_instance_id;
+        for (size_t i = 0; i < points.size(); ++i) {
+            a.keypoints.push_back(MakeKeypoint(im, points[i], SeenFirst(hits[i], inst.instance_id, own_part)));
+        }
+        if (fruit) {
+            a.fruit = FruitLabelOf(frame, inst, camera_from_object, points[0], points[1]);
+            annotation_of[inst.instance_id] = a.id;
+        } else {
+            PeduncleLabel p;
+            // Fruit come before their peduncles: its annotation, if it has one, is made.
+            const auto of = annotation_of.find(inst.fruit_instance_id);
+            p.fruit_annotation_id = of == annotation_of.end() ? 0 : of->second;
+            p.picking_offset_m = inst.picking_offset_m;
+            p.peduncle_axis = ToArray((points[2] - points[0]).normalized());
+            p.calyx_cam = ToArray(points[0]);
+            p.picking_point_cam = ToArray(points[1]);
+            a.peduncle = p;
+        }
         record.annotations.push_back(std::move(a));
     }
     return record;

@@ -20,9 +20,9 @@ inline constexpr double kKeypointDepthToleranceM = 0.005;
 cv::Mat QuantiseDepth(const cv::Mat& depth_m, double unit_m);
 
 // DATASET.md's geometric flag rule: whether the first surface on the keypoint's ray belongs to
-// the fruit or its own parts (`fruit_id`, its peduncle `peduncle_id`) and lies within
-// kKeypointDepthToleranceM of the point along the ray.
-bool SeenFirst(const renderer::KeypointHit& hit, uint16_t fruit_id, uint16_t peduncle_id);
+// the instance `id` or its own part `part_id` (a fruit's peduncle, a peduncle's fruit; 0: none)
+// and lies within kKeypointDepthToleranceM of the point along the ray.
+bool SeenFirst(const renderer::KeypointHit& hit, uint16_t id, uint16_t part_id);
 
 // The COCO keypoint of a colour-camera-frame point: its projection with im.camera (distortion
 // included) and its flag: 0 outside the image, else 2 when `seen_first`, 1 otherwise. Flags

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "scene/error.h"
+#include "scene/frame.h"
 
 namespace berrysynth::exporters {
 namespace {
@@ -105,6 +106,13 @@ Json ImageToJson(const ImageRecord& im) {
     Json draws = Json::object();
     for (const auto& [path, value] : im.draws) draws[path] = value;
     j["draws"] = draws;
+    Json instances = Json::array();
+    for (const InstanceRecord& r : im.instances) {
+        Json e{{"instance_id", r.instance_id}, {"category_id", r.category_id}};
+        if (r.fruit_instance_id) e["fruit_instance_id"] = r.fruit_instance_id;
+        instances.push_back(e);
+    }
+    j["instances"] = instances;
     return j;
 }
 
@@ -143,6 +151,14 @@ Json AnnotationToJson(const AnnotationRecord& a) {
         for (const auto& [key, value] : f.labels) fruit[key] = value;
         for (const auto& [key, value] : f.numbers) fruit[key] = value;
         j["fruit"] = fruit;
+    }
+    if (a.peduncle) {
+        const PeduncleLabel& p = *a.peduncle;
+        if (p.fruit_annotation_id) j["fruit_annotation_id"] = p.fruit_annotation_id;
+        j["picking_offset_m"] = p.picking_offset_m;
+        j["peduncle_axis"] = Array(p.peduncle_axis);
+        j["calyx_cam"] = Array(p.calyx_cam);
+        j["picking_point_cam"] = Array(p.picking_point_cam);
     }
     return j;
 }
@@ -191,6 +207,16 @@ ImageRecord ImageFromJson(const In& in) {
             im.draws.emplace_back(path, draws.Get<double>(path.c_str()));
         }
     }
+    if (in.Has("instances")) {  // version 2
+        const Json& list = in.At("instances");
+        if (!list.is_array()) In::Fail(in.where() + ".instances must be a list");
+        for (size_t i = 0; i < list.size(); ++i) {
+            const In e(list[i], in.where() + ".instances[" + std::to_string(i) + "]");
+            InstanceRecord r{e.Get<int>("instance_id"), e.Get<int>("category_id")};
+            if (e.Has("fruit_instance_id")) r.fruit_instance_id = e.Get<int>("fruit_instance_id");
+            im.instances.push_back(r);
+        }
+    }
     return im;
 }
 
@@ -210,8 +236,16 @@ AnnotationRecord AnnotationFromJson(const In& in) {
     a.bbox_amodal = in.Fixed<4, int>("bbox_amodal");
     if (in.Has("area_amodal")) a.area_amodal = in.Get<int64_t>("area_amodal");  // version 2
     a.visib_fract = in.Get<double>("visib_fract");
-    const auto kp = in.Fixed<6>("keypoints");
-    for (int i = 0; i < 2; ++i) a.keypoints[i] = {kp[3 * i], kp[3 * i + 1], static_cast<int>(kp[3 * i + 2])};
+    const Json& kp = in.At("keypoints");
+    if (!kp.is_array() || kp.size() % 3 != 0) In::Fail(in.where() + ".keypoints must be a list of u, v, flag triples");
+    for (size_t i = 0; i < kp.size(); i += 3) {
+        if (!kp[i].is_number() || !kp[i + 1].is_number() || !kp[i + 2].is_number_integer()) {
+            In::Fail(in.where() + ".keypoints must be a list of u, v, flag triples");
+        }
+        const int64_t flag = kp[i + 2].get<int64_t>();
+        if (flag < 0 || flag > 2) In::Fail(in.where() + ".keypoints' flags must be 0, 1 or 2");
+        a.keypoints.push_back({kp[i].get<double>(), kp[i + 1].get<double>(), static_cast<int>(flag)});
+    }
     if (in.Has("stem_to_tip")) {
         FruitLabel f;
         f.stem_to_tip = in.Fixed<3>("stem_to_tip");
@@ -239,7 +273,35 @@ AnnotationRecord AnnotationFromJson(const In& in) {
         }
         a.fruit = f;
     }
+    if (in.Has("peduncle_axis")) {  // version 2
+        PeduncleLabel p;
+        if (in.Has("fruit_annotation_id")) p.fruit_annotation_id = in.Get<int64_t>("fruit_annotation_id");
+        p.picking_offset_m = in.Get<double>("picking_offset_m");
+        p.peduncle_axis = in.Fixed<3>("peduncle_axis");
+        p.calyx_cam = in.Fixed<3>("calyx_cam");
+        p.picking_point_cam = in.Fixed<3>("picking_point_cam");
+        a.peduncle = p;
+    }
     return a;
+}
+
+// DATASET.md version 2's categories: every scene::Category, the annotated ones with their
+// keypoints (scene::ModelKeypoints' order).
+Json CategoriesJson() {
+    Json out = Json::array();
+    for (int id = 1; id <= scene::kCategoryCount; ++id) {
+        const auto c = static_cast<scene::Category>(id);
+        Json j{{"id", id}, {"name", scene::CategoryName(c)}, {"supercategory", scene::CategorySupercategory(c)}};
+        if (c == scene::Category::kFruit) {
+            j["keypoints"] = {"stem", "tip"};
+            j["skeleton"] = {{1, 2}};
+        } else if (c == scene::Category::kPeduncle) {
+            j["keypoints"] = {"calyx", "picking_point", "end"};
+            j["skeleton"] = {{1, 2}, {2, 3}};
+        }
+        out.push_back(j);
+    }
+    return out;
 }
 
 Json Parse(const std::string& text, const std::string& source) {
@@ -283,8 +345,7 @@ std::string DatasetToJson(const Dataset& d) {
                   {"date_created", d.info.date_created}, {"seed", d.info.seed},
                   {"scene_spec_sha256", d.info.scene_spec_sha256}}},
         {"licenses", Json::array({{{"id", 1}, {"name", "CC0-1.0 (synthetic data)"}, {"url", ""}}})},
-        {"categories", Json::array({{{"id", 1}, {"name", "strawberry"}, {"supercategory", "fruit"},
-                                     {"keypoints", {"stem", "tip"}}, {"skeleton", {{1, 2}}}}})},
+        {"categories", CategoriesJson()},
         {"images", images},
         {"annotations", annotations}};
     return j.dump(1);

@@ -17,7 +17,7 @@ namespace berrysynth::exporters {
 
 // Annotation ids are frame_index * kAnnotationIdStride + k + 1: stable under sharding and resume.
 inline constexpr int64_t kAnnotationIdStride = 10000;
-inline constexpr int kFormatVersion = 1;
+inline constexpr int kFormatVersion = 2;  // DATASET.md "Format version 2"
 
 struct Keypoint {
     double u = 0, v = 0;
@@ -40,6 +40,15 @@ struct FruitLabel {
     bool operator==(const FruitLabel&) const = default;
 };
 
+// A peduncle annotation's own keys (DATASET.md version 2).
+struct PeduncleLabel {
+    int64_t fruit_annotation_id = 0;  // its fruit's annotation; 0: the fruit shows no pixel
+    double picking_offset_m = 0;
+    std::array<double, 3> peduncle_axis{};  // unit, camera frame, calyx towards end
+    std::array<double, 3> calyx_cam{}, picking_point_cam{};  // metres, camera frame
+    bool operator==(const PeduncleLabel&) const = default;
+};
+
 struct AnnotationRecord {
     int64_t id = 0;
     int64_t image_id = 0;
@@ -51,9 +60,18 @@ struct AnnotationRecord {
     std::array<int, 4> bbox_amodal{};  // of the unoccluded silhouette inside the image
     int64_t area_amodal = 0;           // its pixel count; 0 when not recorded (format version 1)
     double visib_fract = 0;            // area / area_amodal
-    std::array<Keypoint, 2> keypoints;  // stem, tip
+    std::vector<Keypoint> keypoints;  // a fruit's stem, tip; a peduncle's calyx, picking_point, end
     std::optional<FruitLabel> fruit;
+    std::optional<PeduncleLabel> peduncle;
     bool operator==(const AnnotationRecord&) const = default;
+};
+
+// One id of the instance map (images[].instances).
+struct InstanceRecord {
+    int instance_id = 0;
+    int category_id = 0;
+    int fruit_instance_id = 0;  // a peduncle's fruit; 0 otherwise
+    bool operator==(const InstanceRecord&) const = default;
 };
 
 struct ImageRecord {
@@ -73,6 +91,8 @@ struct ImageRecord {
     std::array<double, 16> color_from_depth{};
     // Each per-frame value drawn from a distribution, by override path, in the order drawn.
     std::vector<std::pair<std::string, double>> draws;
+    // Every id in the instance map, ascending (empty in format version 1).
+    std::vector<InstanceRecord> instances;
     bool operator==(const ImageRecord&) const = default;
 };
 

@@ -192,14 +192,14 @@ RenderedFrame DistortionResampler::Apply(const RenderedFrame& in) const {
     return out;
 }
 
-std::vector<Silhouette> DistortionResampler::FruitSilhouettes(
+std::vector<Silhouette> DistortionResampler::Silhouettes(
     RayCaster& caster, const scene::FrameDescription& pinhole_frame) const {
     BERRYSYNTH_CHECK(SameCamera(pinhole_frame.camera, pinhole_));
     const Eigen::Isometry3d camera_from_world = pinhole_frame.world_from_camera.inverse();
     std::vector<Silhouette> out;
     for (const scene::Instance& inst : pinhole_frame.instances) {
-        if (inst.category != scene::Category::kFruit) continue;
-        // Cast the fruit alone through the part of the pinhole image its bounding box covers.
+        if (!scene::Annotated(inst.category)) continue;
+        // Cast the instance alone through the part of the pinhole image its bounding box covers.
         cv::Rect crop(0, 0, pinhole_.width, pinhole_.height);
         const scene::Bounds b = scene::ComputeBounds(inst.asset->mesh);
         const Eigen::Isometry3d camera_from_object = camera_from_world * inst.world_from_object;

@@ -18,7 +18,7 @@
 //   FrameDescription pinhole_frame = frame;                    // frame.camera == spec_camera
 //   pinhole_frame.camera = lens.pinhole();
 //   RenderedFrame out = lens.Apply(<pinhole_frame rendered>);
-//   out.silhouettes = lens.FruitSilhouettes(ray_caster, pinhole_frame);
+//   out.silhouettes = lens.Silhouettes(ray_caster, pinhole_frame);
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -55,14 +55,15 @@ class DistortionResampler {
 
     // Resamples colour (bilinear), depth_m, raster_depth_m and instance_ids (nearest) of a frame
     // rendered with pinhole(). `silhouettes` comes back empty: they are pixel counts of the
-    // unoccluded fruit, which only a cast can redo (FruitSilhouettes below).
+    // unoccluded instances, which only a cast can redo (Silhouettes below).
     RenderedFrame Apply(const RenderedFrame& pinhole_frame) const;
 
-    // The unoccluded silhouette of every fruit in the distorted image, in instance order,
-    // computed exactly like the id map (a pinhole cast of that fruit alone, nearest lookup), so
-    // a fruit's visible pixels are always a subset of its silhouette. `pinhole_frame` is the
+    // The unoccluded silhouette of every annotated instance (scene::Annotated: fruit and
+    // peduncles) in the distorted image, in instance order, computed exactly like the id map (a
+    // pinhole cast of that instance alone, nearest lookup), so its visible pixels are always a
+    // subset of its silhouette. `pinhole_frame` is the
     // frame rendered with camera pinhole().
-    std::vector<Silhouette> FruitSilhouettes(RayCaster& caster,
+    std::vector<Silhouette> Silhouettes(RayCaster& caster,
                                              const scene::FrameDescription& pinhole_frame) const;
 
     // Where output pixel (u, v) samples the pinhole image (pinhole pixel coordinates).

@@ -301,13 +301,13 @@ std::vector<std::pair<uint16_t, double>> RayCaster::FirstHits(const scene::Frame
     return out;
 }
 
-std::vector<Silhouette> RayCaster::FruitSilhouettes(const scene::FrameDescription& frame) {
+std::vector<Silhouette> RayCaster::Silhouettes(const scene::FrameDescription& frame) {
     Impl& r = *impl_;
     const scene::CameraIntrinsics& k = frame.camera;
     const Eigen::Isometry3d camera_from_world = frame.world_from_camera.inverse();
     std::vector<Silhouette> out;
     for (const scene::Instance& inst : frame.instances) {
-        if (inst.category != scene::Category::kFruit) continue;
+        if (!scene::Annotated(inst.category)) continue;
         Silhouette s;
         s.instance_id = inst.instance_id;
         const Eigen::Isometry3d camera_from_object = camera_from_world * inst.world_from_object;

@@ -37,8 +37,9 @@ public:
     // in the last Cast() frame (`frame`'s instances): the instance id (0 = none) and distance.
     std::vector<std::pair<uint16_t, double>> FirstHits(const scene::FrameDescription& frame,
                                                        const std::vector<Eigen::Vector3d>& directions);
-    // The unoccluded silhouette of each fruit instance of the last Cast() frame, in order.
-    std::vector<Silhouette> FruitSilhouettes(const scene::FrameDescription& frame);
+    // The unoccluded silhouette of each annotated instance (scene::Annotated: fruit and
+    // peduncles) of the last Cast() frame, in order.
+    std::vector<Silhouette> Silhouettes(const scene::FrameDescription& frame);
 
 private:
     struct Impl;

@@ -17,7 +17,7 @@ struct Silhouette {
     cv::Mat mask;   // CV_8U of bbox's size: 1 where the fruit alone covers the pixel
 };
 
-// The first surface met by the ray from the camera centre towards a fruit keypoint, through the
+// The first surface met by the ray from the camera centre towards a keypoint, through the
 // lens model for the keypoint's pixel (DATASET.md's geometric keypoint flags).
 struct KeypointHit {
     uint16_t instance_id = 0;  // 0: nothing met, or the keypoint projects outside the image
@@ -31,7 +31,7 @@ struct StageTimes {
     double bvh_ms = 0;          // Embree: new bottom-level BVHs and the frame's top level
     double raster_ms = 0;       // OSMesa colour and depth, mesh uploads included
     double ray_cast_ms = 0;     // primary rays: instance ids and depth
-    double silhouettes_ms = 0;  // per-fruit unoccluded silhouettes
+    double silhouettes_ms = 0;  // unoccluded silhouettes of fruit and peduncles, keypoint rays
     double sensor_ms = 0;       // lens distortion resampling; the stereo depth model with its
                                 // depth-imager render and the alignment to the colour grid;
                                 // the colour sensor's vignetting and noise
@@ -49,8 +49,10 @@ struct RenderedFrame {
                             // frame asks for depth_alignment: depth)
     cv::Mat instance_ids;   // CV_16U, from the ray cast; 0 = nothing
     cv::Mat raster_depth_m; // CV_32F, z from the raster pass (the RGB's own depth); 0 = nothing
-    std::vector<Silhouette> silhouettes;  // one per fruit instance, in instance order
-    std::vector<std::array<KeypointHit, 2>> keypoint_hits;  // per fruit instance: stem, tip
+    // One per annotated instance (scene::Annotated: fruit and peduncles), in instance order; the
+    // hits in scene::ModelKeypoints' order.
+    std::vector<Silhouette> silhouettes;
+    std::vector<std::vector<KeypointHit>> keypoint_hits;
     StageTimes times;
 };
 

@@ -1,6 +1,7 @@
 #include "renderer/renderer.h"
 
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
@@ -111,8 +112,6 @@ Renderer::~Renderer() = default;
 RenderedFrame Renderer::Render(const scene::FrameDescription& frame, RenderedFrame reuse) {
     BERRYSYNTH_CHECK(frame.camera.width > 0 && frame.camera.height > 0);
     RenderedFrame out = HasDistortion(frame.camera) ? RenderThroughLens(frame) : RenderPinhole(frame, std::move(reuse));
-    // Before the stereo model, whose depth-imager cast replaces the colour camera's scene.
-    out.keypoint_hits = CastKeypoints(frame);
     if (frame.stereo_depth) Timed(out.times.sensor_ms, [&] { out.depth_m = MeasureStereoDepth(frame); });
     if (frame.color_sensor) {
         Timed(out.times.sensor_ms, [&] { ApplyColorSensor(*frame.color_sensor, frame.camera, frame.seed, out.color_bgr); });
@@ -125,37 +124,58 @@ void Renderer::Prepare(const std::vector<std::shared_ptr<const scene::Asset>>& a
                     [&] { for (const auto& a : assets) rasterizer_->Prepare(*a); });
 }
 
-std::vector<std::array<KeypointHit, 2>> Renderer::CastKeypoints(const scene::FrameDescription& frame) {
+std::vector<std::vector<KeypointHit>> Renderer::CastKeypoints(const scene::FrameDescription& frame) {
+    // Beside the keypoint's own ray, four rays that pass kKeypointBundleM from the point, and the
+    // hit of the five that lies nearest the point stands for it: a ray aimed exactly at a mesh
+    // vertex (a stem or tip is one) or grazing a silhouette can slip through in floating point.
+    constexpr int kBundle = 5;
+    constexpr double kKeypointBundleM = 2e-5;
     const Eigen::Isometry3d camera_from_world = frame.world_from_camera.inverse();
-    std::vector<std::array<KeypointHit, 2>> out;
+    std::vector<std::vector<KeypointHit>> out;
     std::vector<Eigen::Vector3d> directions;
     for (const scene::Instance& inst : frame.instances) {
-        if (inst.category != scene::Category::kFruit) continue;
+        if (!scene::Annotated(inst.category)) continue;
         const Eigen::Isometry3d camera_from_object = camera_from_world * inst.world_from_object;
-        std::array<KeypointHit, 2>& hits = out.emplace_back();
-        for (int k = 0; k < 2 && inst.asset->axis; ++k) {
-            const Eigen::Vector3d p = camera_from_object * (k == 0 ? inst.asset->axis->stem : inst.asset->axis->tip).cast<double>();
+        const std::vector<Eigen::Vector3f> points = scene::ModelKeypoints(inst);
+        std::vector<KeypointHit>& hits = out.emplace_back(points.size());
+        for (size_t k = 0; k < points.size(); ++k) {
+            const Eigen::Vector3d p = camera_from_object * points[k].cast<double>();
             const auto uv = frame.camera.Project(p);
             if (!uv || !frame.camera.InImage(*uv)) continue;  // flag 0: no ray
-            // The ray of the keypoint's pixel through the lens (the colour camera's model).
-            const Eigen::Vector3d d = frame.camera.Unproject(*uv).normalized();
+            // The ray from the camera centre towards the point: for a central camera the ray of
+            // the point's pixel through the lens, without Unproject's iterative rounding.
+            const Eigen::Vector3d d = p.normalized();
             hits[k].point_m = p.dot(d);
+            const Eigen::Vector3d a = d.unitOrthogonal(), b = d.cross(a);
+            const Eigen::Vector3d at = hits[k].point_m * d;
             directions.push_back(d);
+            for (const Eigen::Vector3d& side : {a, Eigen::Vector3d(-a), b, Eigen::Vector3d(-b)}) {
+                directions.push_back((at + kKeypointBundleM * side).normalized());
+            }
         }
     }
     const auto first = ray_caster_->FirstHits(frame, directions);
     size_t next = 0;
-    for (std::array<KeypointHit, 2>& hits : out) {
+    for (std::vector<KeypointHit>& hits : out) {
         for (KeypointHit& h : hits) {
             if (h.point_m == 0) continue;
-            std::tie(h.instance_id, h.hit_m) = first[next++];
+            double nearest = INFINITY;
+            for (int i = 0; i < kBundle; ++i, ++next) {
+                const auto& [id, hit_m] = first[next];
+                if (id == 0 || std::abs(hit_m - h.point_m) >= nearest) continue;
+                nearest = std::abs(hit_m - h.point_m);
+                std::tie(h.instance_id, h.hit_m) = std::tie(id, hit_m);
+            }
         }
     }
     return out;
 }
 
 RenderedFrame Renderer::RenderPinhole(const scene::FrameDescription& frame, RenderedFrame reuse) {
-    return DrawAndCast(frame, [&] { return ray_caster_->FruitSilhouettes(frame); }, std::move(reuse));
+    return DrawAndCast(frame, [&](RenderedFrame& out) {
+        out.keypoint_hits = CastKeypoints(frame);
+        out.silhouettes = ray_caster_->Silhouettes(frame);
+    }, std::move(reuse));
 }
 
 RenderedFrame Renderer::RenderThroughLens(const scene::FrameDescription& frame) {
@@ -171,19 +191,26 @@ RenderedFrame Renderer::RenderThroughLens(const scene::FrameDescription& frame) 
     });
     scene::FrameDescription pinhole_frame = frame;
     pinhole_frame.camera = lens_->pinhole();
-    RenderedFrame pinhole = DrawAndCast(pinhole_frame, [&] { return lens_->FruitSilhouettes(*ray_caster_, pinhole_frame); });
+    // The keypoints' rays need the whole scene's cast: before the silhouettes, which cast each
+    // instance alone; they project with the lens (`frame`), their rays are the same.
+    RenderedFrame pinhole = DrawAndCast(pinhole_frame, [&](RenderedFrame& o) {
+        o.keypoint_hits = CastKeypoints(frame);
+        o.silhouettes = lens_->Silhouettes(*ray_caster_, pinhole_frame);
+    });
     RenderedFrame out;
     Timed(lens_ms, [&] { out = lens_->Apply(pinhole); });
     out.silhouettes = std::move(pinhole.silhouettes);
+    out.keypoint_hits = std::move(pinhole.keypoint_hits);
     out.times = pinhole.times;
     out.times.sensor_ms += lens_ms;
     return out;
 }
 
 RenderedFrame Renderer::DrawAndCast(const scene::FrameDescription& frame,
-                                    const std::function<std::vector<Silhouette>()>& silhouettes, RenderedFrame reuse) {
+                                    const std::function<void(RenderedFrame&)>& labels, RenderedFrame reuse) {
     RenderedFrame out = std::move(reuse);
     out.silhouettes.clear();
+    out.keypoint_hits.clear();
     out.times = {};
     StageTimes& t = out.times;
     // The ray cast runs beside the raster: llvmpipe shades on its own threads but transforms and
@@ -198,7 +225,7 @@ RenderedFrame Renderer::DrawAndCast(const scene::FrameDescription& frame,
                     });
     worker_->Beside(
         [&] {
-            if (silhouettes) Timed(t.silhouettes_ms, [&] { out.silhouettes = silhouettes(); });
+            if (labels) Timed(t.silhouettes_ms, [&] { labels(out); });
         },
         [&] { Timed(t.raster_ms, [&] { rasterizer_->Shade(frame, lit_, out.color_bgr, out.raster_depth_m); }); });
     return out;

@@ -42,13 +42,14 @@ public:
 private:
     RenderedFrame RenderPinhole(const scene::FrameDescription& frame, RenderedFrame reuse);
     RenderedFrame RenderThroughLens(const scene::FrameDescription& frame);
-    // RenderedFrame::keypoint_hits, from the scene of the last colour-camera cast.
-    std::vector<std::array<KeypointHit, 2>> CastKeypoints(const scene::FrameDescription& frame);
+    // RenderedFrame::keypoint_hits, from the scene of the last cast (the whole colour-camera
+    // frame's: DrawAndCast's `labels`).
+    std::vector<std::vector<KeypointHit>> CastKeypoints(const scene::FrameDescription& frame);
     // Raster and ray cast of a pinhole frame at once (the cast and its shadow rays on a second
-    // thread beside the geometry pass), then `silhouettes` (when given) on the cast's thread
-    // beside the lighting pass.
+    // thread beside the geometry pass), then `labels` (when given: keypoint rays and
+    // silhouettes) on the cast's thread beside the lighting pass.
     RenderedFrame DrawAndCast(const scene::FrameDescription& frame,
-                              const std::function<std::vector<Silhouette>()>& silhouettes, RenderedFrame reuse = {});
+                              const std::function<void(RenderedFrame&)>& labels, RenderedFrame reuse = {});
     // The depth image of a frame with stereo_depth: on the colour grid, or the depth stream's.
     cv::Mat MeasureStereoDepth(const scene::FrameDescription& frame);
 

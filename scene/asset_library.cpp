@@ -234,6 +234,7 @@ ProceduralFruit AssetLibrary::Procedural(const StrawberryParams& params) const {
         stalk.name = std::string(name) + ":peduncle";
         stalk.mesh = std::move(berry.peduncle);
         Transform(stalk.mesh, model_from_mesh);
+        for (const Eigen::Vector3f& c : berry.peduncle_centreline) stalk.centreline.push_back(model_from_mesh * c);
         stalk.extent = CoveringSpheres(stalk.mesh);
         out.peduncle = std::make_shared<const Asset>(std::move(stalk));
     }

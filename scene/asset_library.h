@@ -38,6 +38,9 @@ struct Asset {
     std::string name;    // "assets/strawberry/x.ply" or "procedural:<parameter hash>"
     Mesh mesh;           // model frame: origin at the bbox centre, +Z along stem-to-tip (fruit)
     std::optional<FruitAxis> axis;
+    // A peduncle: its axis, from where it leaves the calyx to its far end (model frame, points
+    // equally spaced in arc length).
+    std::vector<Eigen::Vector3f> centreline;
     FruitInfo fruit;
     std::vector<Sphere> extent;  // model frame: CoveringSpheres(mesh), the placement test's shape
 };

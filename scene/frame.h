@@ -19,7 +19,14 @@
 
 namespace berrysynth::scene {
 
-enum class Category { kFruit = 1, kLeaf = 2, kPeduncle = 3, kGround = 100 };
+// What an instance is: DATASET.md's category ids (version 2), written as `categories` and in
+// images[].instances. Fruit and peduncles are annotated (masks, boxes, keypoints); every
+// category appears in the instance map.
+enum class Category { kFruit = 1, kPlant = 2, kPeduncle = 3, kFlower = 4, kGround = 5, kOther = 6 };
+inline constexpr int kCategoryCount = 6;
+const char* CategoryName(Category c);           // "strawberry", "plant", ...
+const char* CategorySupercategory(Category c);  // "fruit", "foliage", ...
+inline bool Annotated(Category c) { return c == Category::kFruit || c == Category::kPeduncle; }
 
 // An instance's material over its mesh's (fruit[].material, foliage[].roughness): drawn per
 // instance, so that instances share their asset's mesh and its upload. Unset: the mesh's.
@@ -35,10 +42,16 @@ struct Instance {
     uint16_t instance_id = 0;  // value in instances/*.png, 1..65535
     Category category = Category::kFruit;
     uint16_t fruit_instance_id = 0;  // a peduncle: the fruit it holds (one of its own parts)
+    double picking_offset_m = 0;     // a peduncle: its picking point's arc length from the calyx
     MaterialOverride material;
     // Drawn for this instance only, recorded in its annotation's `fruit` after the asset's own.
     std::vector<std::pair<std::string, double>> numbers;
 };
+
+// An annotated instance's keypoints in its model frame, in DATASET.md's order: a fruit's stem
+// and tip, a peduncle's calyx, picking point (picking_offset_m along its centreline) and end;
+// none for a fruit asset without an axis.
+std::vector<Eigen::Vector3f> ModelKeypoints(const Instance& inst);
 
 // Lights a frame can have: the lighting shader's fixed arrays. A spec with more is refused.
 inline constexpr int kMaxLights = 8;

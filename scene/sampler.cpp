@@ -134,6 +134,8 @@ constexpr uint64_t kEnvironmentSalt = 0x656e7669726f6e6dULL;  // "environm"
 constexpr uint64_t kColorSalt = 0x636f6c6f7273616cULL;  // "colorsal"
 // Salts the frame seed for the lights of entries with a count or a type to draw.
 constexpr uint64_t kLightsSalt = 0x6c6967687473736cULL;  // "lightssl"
+// Salts the frame seed for each peduncle's picking offset (fruit[].procedural.picking_offset_m).
+constexpr uint64_t kPickingSalt = 0x7069636b696e6773ULL;  // "pickings"
 
 ColorSensor SampleColorSensor(const ColorSensorSpec& c, FrameDraw& draw) {
     ColorSensor s;
@@ -665,7 +667,9 @@ Instance SampleGround(const SceneSpec& spec, const AssetLibrary& assets, FrameDe
     return g;
 }
 
-// Fruit first (ids 1..n, in spec order), then their stalks, the plants, the ground.
+// Fruit first (ids 1..n, in spec order), then their stalks, the plants, the ground. The stalks'
+// picking offsets come from a stream of their own, drawn alike each time the frame's instances
+// are assembled again (occlusion targets re-place fruit, not their count).
 void AssembleInstances(std::vector<PlacedFruit>& fruit, const std::vector<PlacedPlant>& plants,
                        const Instance& ground, FrameDescription& f) {
     f.instances.clear();
@@ -675,12 +679,15 @@ void AssembleInstances(std::vector<PlacedFruit>& fruit, const std::vector<Placed
         pf.fruit.category = Category::kFruit;
         f.instances.push_back(pf.fruit);
     }
+    Rng picking(SplitMix64(f.seed ^ kPickingSalt));
     for (const PlacedFruit& pf : fruit) {
         if (!pf.peduncle) continue;
         Instance stalk = pf.fruit;
         stalk.asset = pf.peduncle;
         stalk.category = Category::kPeduncle;
+        stalk.numbers.clear();  // the fruit's record
         stalk.fruit_instance_id = pf.fruit.instance_id;
+        stalk.picking_offset_m = pf.spec->procedural->picking_offset_m.Sample(picking);
         stalk.instance_id = next_id++;
         f.instances.push_back(stalk);
     }
@@ -689,7 +696,7 @@ void AssembleInstances(std::vector<PlacedFruit>& fruit, const std::vector<Placed
         leaves.asset = p.asset.leaves;
         leaves.world_from_object = p.world_from_plant;
         leaves.instance_id = next_id++;
-        leaves.category = Category::kLeaf;
+        leaves.category = Category::kPlant;
         leaves.material = p.material;
         f.instances.push_back(leaves);
     }

@@ -28,6 +28,7 @@ target_sources(exporters_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/renderer/test
 berrysynth_layer_tests(analysis exporters/analysis unit berrysynth_analysis)
 berrysynth_layer_tests(pipeline tools/pipeline render berrysynth_pipeline berrysynth_analysis)
 berrysynth_layer_tests(tools tools integration berrysynth_scene)
+target_link_libraries(tools_tests PRIVATE opencv_imgcodecs)  # validate_breaks_test reads an instance map
 target_sources(tools_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli.cpp)
 add_dependencies(tools_tests berrysynth)
 berrysynth_layer_tests(estimator estimator unit berrysynth_estimator ${TORCH_LIBRARIES})
@@ -51,6 +52,12 @@ set_tests_properties(golden_datasets PROPERTIES LABELS integration TIMEOUT 600)
 # The paper's format (--format wagner) read as its training code reads it (the script).
 add_test(NAME wagner_format COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/wagner_format_test.py $<TARGET_FILE:berrysynth>)
 set_tests_properties(wagner_format PROPERTIES LABELS integration TIMEOUT 300)
+# The dataset contract (DATASET.md, format version 2) read by an independent checker (Debian's
+# python3 with numpy and OpenCV, tools/setup-deps), and that its checks can fail (--self-test).
+add_test(NAME dataset_v2_reader COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/dataset_v2_reader.py $<TARGET_FILE:berrysynth>)
+set_tests_properties(dataset_v2_reader PROPERTIES LABELS integration TIMEOUT 300)
+add_test(NAME dataset_v2_reader_self_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/dataset_v2_reader.py --self-test)
+set_tests_properties(dataset_v2_reader_self_test PROPERTIES LABELS unit TIMEOUT 60)
 # The layer order (cmake/layers.cmake, docs/architecture.md) and that its checks can fail.
 add_test(NAME layer_order COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/layers_test.sh)
 set_tests_properties(layer_order PROPERTIES LABELS unit TIMEOUT 120)

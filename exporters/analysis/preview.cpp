@@ -27,6 +27,7 @@ const cv::Scalar kInk(40, 40, 40);
 const cv::Scalar kMutedInk(110, 110, 110);
 const cv::Scalar kArrow(0, 235, 255);  // yellow: stands out on red fruit and green leaves
 const cv::Scalar kAmodal(200, 200, 200);
+const cv::Scalar kPicking(255, 0, 255);  // magenta: a peduncle's picking point, apart from the arrows
 
 void Text(cv::Mat& img, const std::string& s, cv::Point left_middle, double scale,
           const cv::Scalar& color = kInk, int thickness = 1) {
@@ -268,6 +269,18 @@ void DrawLabels(cv::Mat& panel, const exporters::FrameRecord& frame, double scal
         }
         cv::polylines(panel, contours, true, color, 1, cv::LINE_AA, kShift);
     }
+    // A peduncle's picking point: a cross, filled ring when visible (flag 2), open when hidden.
+    for (const exporters::AnnotationRecord& a : frame.annotations) {
+        if (!a.peduncle || a.keypoints.size() != 3 || a.keypoints[1].visibility == 0) continue;
+        const exporters::Keypoint& k = a.keypoints[1];
+        const cv::Point at = ToPanel(k.u, k.v, scale);
+        const int r = static_cast<int>(3 * kSubpixel);
+        for (const cv::Point d : {cv::Point(r, r), cv::Point(r, -r)}) {
+            cv::line(panel, at - d, at + d, cv::Scalar(0, 0, 0), 3, cv::LINE_AA, kShift);
+            cv::line(panel, at - d, at + d, kPicking, 1, cv::LINE_AA, kShift);
+        }
+        cv::circle(panel, at, r, kPicking, k.visibility == 2 ? cv::FILLED : 1, cv::LINE_AA, kShift);
+    }
     for (const exporters::AnnotationRecord& a : frame.annotations) {
         if (!a.fruit) continue;
         const auto& s = a.fruit->stem_cam;
@@ -338,12 +351,16 @@ cv::Mat RenderPreviewRow(const fs::path& dir, const exporters::FrameRecord& fram
 
     const int width = 3 * panel_width + 4 * kMargin;
     cv::Mat row(kHeaderHeight + panel_size.height + kFooterHeight, width, CV_8UC3, kWhite);
-    int fruit = 0;
-    for (const exporters::AnnotationRecord& a : frame.annotations) fruit += a.fruit.has_value();
-    const int others = static_cast<int>(frame.annotations.size()) - fruit;
+    int fruit = 0, peduncles = 0;
+    for (const exporters::AnnotationRecord& a : frame.annotations) {
+        fruit += a.fruit.has_value();
+        peduncles += a.peduncle.has_value();
+    }
+    const int others = static_cast<int>(frame.annotations.size()) - fruit - peduncles;
     std::string caption = "frame " + std::to_string(im.frame_index) + "   (image id " +
                           std::to_string(im.id) + ", " + im.file_name + ")   " +
                           std::to_string(fruit) + " fruit";
+    if (peduncles > 0) caption += ", " + std::to_string(peduncles) + " peduncles";
     if (others > 0) caption += ", " + std::to_string(others) + " other annotations";
     Text(row, caption, {kMargin, kHeaderHeight / 2}, 0.55, kInk, 1);
 
@@ -396,6 +413,14 @@ cv::Mat RenderPreviewLegend(int width) {
     cv::circle(legend, {x + 18, y}, 4, kArrow, 1, cv::LINE_AA);
     x += 28;
     item("stem keypoint visible / hidden");
+    cv::circle(legend, {x + 4, y}, 3, kPicking, cv::FILLED, cv::LINE_AA);
+    cv::circle(legend, {x + 18, y}, 3, kPicking, 1, cv::LINE_AA);
+    for (const int cx : {x + 4, x + 18}) {
+        cv::line(legend, {cx - 3, y - 3}, {cx + 3, y + 3}, kPicking, 1, cv::LINE_AA);
+        cv::line(legend, {cx - 3, y + 3}, {cx + 3, y - 3}, kPicking, 1, cv::LINE_AA);
+    }
+    x += 28;
+    item("picking point visible / hidden");
     cv::rectangle(legend, cv::Rect(x, y - 7, 20, 14), InstanceColor(3), 1);
     x += 26;
     item("mask outline + box (colour of the instance)");

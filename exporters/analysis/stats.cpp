@@ -11,6 +11,7 @@
 #include "exporters/dataset_writer.h"
 #include "exporters/png_encoder.h"
 #include "scene/error.h"
+#include "scene/frame.h"
 
 namespace berrysynth::analysis {
 namespace fs = std::filesystem;
@@ -537,15 +538,11 @@ double CoverageMap::OccupiedSphereFraction() const {
 }
 
 std::string CategoryName(int category_id) {
-    // The categories annotations.json declares (coco_json.cpp); leaves join as id 2 (DATASET.md).
-    switch (category_id) {
-        case 1:
-            return "strawberry";
-        case 2:
-            return "leaf";
-        default:
-            return "category " + std::to_string(category_id);
+    // The categories annotations.json declares (DATASET.md version 2, scene::Category).
+    if (category_id >= 1 && category_id <= scene::kCategoryCount) {
+        return scene::CategoryName(static_cast<scene::Category>(category_id));
     }
+    return "category " + std::to_string(category_id);
 }
 
 DatasetStats ComputeStats(const exporters::Dataset& dataset) {

@@ -12,6 +12,7 @@
 #include "exporters/annotator.h"
 #include "exporters/coco_json.h"
 #include "scene/error.h"
+#include "scene/frame.h"
 #include "scene/orientation.h"
 #include "scene/parallel.h"
 
@@ -80,6 +81,7 @@ public:
         const cv::Mat ids = Load(im.instances_file_name, CV_16UC1, size);
         if (ids.empty()) return;
         const std::vector<int64_t> id_pixels = CountIds(ids);
+        CheckInstances(id_pixels);
         for (const exporters::AnnotationRecord& a : frame_.annotations) CheckAnnotation(a, ids, id_pixels, depth);
     }
 
@@ -155,11 +157,113 @@ private:
         Report("annotations.json", id, what, e.str(), f.str());
     }
 
+    // images[].instances (format version 2; absent before): exactly the map's ids, ascending,
+    // each with a category, fruit_instance_id on peduncles alone.
+    void CheckInstances(const std::vector<int64_t>& id_pixels) {
+        const exporters::ImageRecord& im = frame_.image;
+        if (im.instances.empty()) return;
+        const std::string file = "annotations.json";
+        std::vector<int> in_map, listed;
+        for (size_t id = 1; id < id_pixels.size(); ++id) {
+            if (id_pixels[id] > 0) in_map.push_back(static_cast<int>(id));
+        }
+        for (const exporters::InstanceRecord& r : im.instances) {
+            listed.push_back(r.instance_id);
+            const std::string what = "instances: instance " + std::to_string(r.instance_id);
+            if (r.category_id < 1 || r.category_id > scene::kCategoryCount) {
+                Report(file, im.id, what + " category_id", "1-" + std::to_string(scene::kCategoryCount), std::to_string(r.category_id));
+            }
+            const bool peduncle = r.category_id == static_cast<int>(scene::Category::kPeduncle);
+            if (peduncle != (r.fruit_instance_id != 0)) {
+                Report(file, im.id, what + " fruit_instance_id", peduncle ? "its fruit's id" : "absent (not a peduncle)", std::to_string(r.fruit_instance_id));
+            }
+            const exporters::InstanceRecord* fruit = Instance(r.fruit_instance_id);
+            if (peduncle && fruit && fruit->category_id != static_cast<int>(scene::Category::kFruit)) {
+                Report(file, im.id, what + " fruit_instance_id", "a strawberry's id", std::to_string(r.fruit_instance_id) + " (category " + std::to_string(fruit->category_id) + ")");
+            }
+        }
+        if (listed != in_map) Report(file, im.id, "instances", "the ids of " + im.instances_file_name + " ascending: " + Str(in_map), Str(listed));
+    }
+
+    const exporters::InstanceRecord* Instance(int instance_id) const {
+        for (const exporters::InstanceRecord& r : frame_.image.instances) {
+            if (r.instance_id == instance_id) return &r;
+        }
+        return nullptr;
+    }
+
+    // DATASET.md's own parts of an instance: a fruit's peduncle, a peduncle's fruit.
+    bool OwnPart(const exporters::AnnotationRecord& a, uint16_t id) const {
+        if (id == a.instance_id) return true;
+        const exporters::InstanceRecord* self = Instance(a.instance_id);
+        const exporters::InstanceRecord* other = Instance(id);
+        if (!self || !other) return false;
+        return self->fruit_instance_id == id || other->fruit_instance_id == a.instance_id;
+    }
+
+    // A visible keypoint (flag 2) lies on its own instance or its own parts: at its pixel or,
+    // at silhouettes, one pixel beside it; two for a peduncle's, whose stalk is often thinner
+    // than a pixel and so sampled sparsely by pixel centres.
+    void CheckVisibleOnOwn(const exporters::AnnotationRecord& a, const std::string& name, const exporters::Keypoint& k, const cv::Mat& ids) {
+        if (k.visibility != 2) return;
+        const int reach = a.peduncle ? 2 : 1;
+        const int u = static_cast<int>(std::lround(k.u)), v = static_cast<int>(std::lround(k.v));
+        for (int y = std::max(0, v - reach); y <= std::min(ids.rows - 1, v + reach); ++y) {
+            for (int x = std::max(0, u - reach); x <= std::min(ids.cols - 1, u + reach); ++x) {
+                if (OwnPart(a, ids.at<uint16_t>(y, x))) return;
+            }
+        }
+        Report("annotations.json", a.id, name + " keypoint flagged visible", "its own instance or parts within " + std::to_string(reach) + " px of (" + std::to_string(u) + ", " + std::to_string(v) + ") in " + frame_.image.instances_file_name, "other ids only");
+    }
+
+    // A peduncle's own keys: its fruit's annotation, a unit axis, the keypoints where its points
+    // project (the end has no recorded point: its flag is checked against the map only).
+    void CheckPeduncle(const exporters::AnnotationRecord& a, const cv::Mat& ids) {
+        const std::string file = "annotations.json";
+        if (!a.peduncle || a.keypoints.size() != 3) {
+            Report(file, a.id, "a peduncle annotation needs peduncle_axis, calyx_cam, picking_point_cam, picking_offset_m and 3 keypoints");
+            return;
+        }
+        const exporters::PeduncleLabel& p = *a.peduncle;
+        const exporters::InstanceRecord* self = Instance(a.instance_id);
+        const int fruit_id = self ? self->fruit_instance_id : 0;
+        const exporters::AnnotationRecord* fruit = nullptr;
+        for (const exporters::AnnotationRecord& b : frame_.annotations) {
+            if (b.category_id == static_cast<int>(scene::Category::kFruit) && b.instance_id == fruit_id) fruit = &b;
+        }
+        const int64_t expected = fruit ? fruit->id : 0;
+        if (!frame_.image.instances.empty() && p.fruit_annotation_id != expected) {
+            Report(file, a.id, "fruit_annotation_id", fruit ? std::to_string(expected) + " (the annotation of fruit instance " + std::to_string(fruit_id) + ")" : "absent (its fruit shows no pixel)", std::to_string(p.fruit_annotation_id));
+        }
+        Near(a.id, "|peduncle_axis|", Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Constant(1, Vec(p.peduncle_axis).norm()), kUnitTolerance);
+        const double along = (Vec(p.picking_point_cam) - Vec(p.calyx_cam)).norm();
+        if (along > p.picking_offset_m + kUnitTolerance) Report(file, a.id, "picking_point_cam", "at most picking_offset_m = " + std::to_string(p.picking_offset_m) + " m from calyx_cam (on the stalk)", std::to_string(along) + " m");
+        const std::pair<const char*, Eigen::Vector3d> points[2] = {{"calyx", Vec(p.calyx_cam)}, {"picking_point", Vec(p.picking_point_cam)}};
+        for (int k = 0; k < 2; ++k) CheckKeypoint(a, points[k].first, a.keypoints[k], points[k].second);
+        for (int k = 0; k < 3; ++k) CheckVisibleOnOwn(a, k == 0 ? "calyx" : k == 1 ? "picking_point" : "end", a.keypoints[k], ids);
+    }
+
+    // A keypoint is where its camera-frame point projects; 0 exactly outside the image.
+    void CheckKeypoint(const exporters::AnnotationRecord& a, const std::string& name, const exporters::Keypoint& found, const Eigen::Vector3d& point) {
+        const exporters::Keypoint expected = exporters::MakeKeypoint(frame_.image, point, found.visibility == 2);
+        Near(a.id, name + " keypoint (u, v)", Eigen::Vector2d(expected.u, expected.v), Eigen::Vector2d(found.u, found.v), 1e-6);
+        if (expected.visibility != found.visibility) {
+            Report("annotations.json", a.id, name + " keypoint visibility", expected.visibility == 0 ? "0 (outside the image)" : "1 or 2 (inside the image)", std::to_string(found.visibility));
+        }
+    }
+
     void CheckAnnotation(const exporters::AnnotationRecord& a, const cv::Mat& ids, const std::vector<int64_t>& id_pixels, const cv::Mat& depth) {
         const exporters::ImageRecord& im = frame_.image;
         const std::string file = "annotations.json";
         if (a.id < 1) Report(file, a.id, "id must be >= 1 (pycocotools never matches id 0)");
-        if (a.category_id != 1) Report(file, a.id, "category_id", "1 (strawberry)", std::to_string(a.category_id));
+        const bool is_fruit = a.category_id == static_cast<int>(scene::Category::kFruit);
+        if (!is_fruit && a.category_id != static_cast<int>(scene::Category::kPeduncle)) {
+            Report(file, a.id, "category_id", "1 (strawberry) or 3 (peduncle)", std::to_string(a.category_id));
+        }
+        const exporters::InstanceRecord* instance = Instance(a.instance_id);
+        if (!im.instances.empty() && instance && instance->category_id != a.category_id) {
+            Report(file, a.id, "category_id", std::to_string(instance->category_id) + " (its instance's in images[].instances)", std::to_string(a.category_id));
+        }
         if (a.segmentation.height != im.height || a.segmentation.width != im.width) {
             Report(file, a.id, "segmentation size", "[" + std::to_string(im.height) + ", " + std::to_string(im.width) + "]", "[" + std::to_string(a.segmentation.height) + ", " + std::to_string(a.segmentation.width) + "]");
             return;
@@ -186,8 +290,12 @@ private:
             const double fract = exporters::VisibleFraction(a.area, a.area_amodal);
             if (a.area <= a.area_amodal && a.visib_fract != fract) Report(file, a.id, "visib_fract", "area / area_amodal = " + std::to_string(fract), std::to_string(a.visib_fract));
         }
-        if (!a.fruit) {
-            Report(file, a.id, "a strawberry annotation needs stem_to_tip and the other fruit keys");
+        if (!is_fruit) {
+            CheckPeduncle(a, ids);
+            return;
+        }
+        if (!a.fruit || a.keypoints.size() != 2) {
+            Report(file, a.id, "a strawberry annotation needs stem_to_tip, the other fruit keys and 2 keypoints");
             return;
         }
         const exporters::FruitLabel& f = *a.fruit;
@@ -202,19 +310,13 @@ private:
         Near(a.id, "stem_to_tip_world vs world_from_camera * stem_to_tip", wfc.topLeftCorner<3, 3>() * v, Vec(f.stem_to_tip_world), kUnitTolerance);
         Near(a.id, "azimuth_deg", Eigen::VectorXd::Constant(1, scene::AzimuthDeg(v)), Eigen::VectorXd::Constant(1, f.azimuth_deg), 1e-6);
         Near(a.id, "elevation_deg", Eigen::VectorXd::Constant(1, scene::ElevationDeg(v)), Eigen::VectorXd::Constant(1, f.elevation_deg), 1e-6);
+        CheckVisibleOnOwn(a, "stem", a.keypoints[0], ids);
+        CheckVisibleOnOwn(a, "tip", a.keypoints[1], ids);
         if (!depth.empty()) {
             // Flags are geometric (a ray cast the files cannot repeat): the position and whether
             // the point is inside the image are checked here.
-            const Eigen::Vector3d points[2] = {stem, tip};
-            for (int k = 0; k < 2; ++k) {
-                const exporters::Keypoint& found = a.keypoints[k];
-                const exporters::Keypoint expected = exporters::MakeKeypoint(im, points[k], found.visibility == 2);
-                const std::string name = k == 0 ? "stem" : "tip";
-                Near(a.id, name + " keypoint (u, v)", Eigen::Vector2d(expected.u, expected.v), Eigen::Vector2d(found.u, found.v), 1e-6);
-                if (expected.visibility != found.visibility) {
-                    Report(file, a.id, name + " keypoint visibility", expected.visibility == 0 ? "0 (outside the image)" : "1 or 2 (inside the image)", std::to_string(found.visibility));
-                }
-            }
+            CheckKeypoint(a, "stem", a.keypoints[0], stem);
+            CheckKeypoint(a, "tip", a.keypoints[1], tip);
             // Modelled stereo depth has flying pixels and noise by design: only ideal depth must
             // lie exactly on the fruit.
             if (im.depth_model == "ideal" && !im.depth_camera) CheckDepthOnFruit(a, ids, depth);

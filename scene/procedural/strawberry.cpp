@@ -725,11 +725,11 @@ Mesh BuildCalyx(const StrawberryParams& p, const BodySurface& body, const Resolu
 }
 
 // A quadratic Bezier tube from just inside the calyx upward, tilted from the berry axis by
-// 10-30 degrees and curving away toward the truss, with a collar where it meets the fruit.
-Mesh BuildPeduncle(const StrawberryParams& p, const Resolution& res) {
-    Mesh stalk;
+// 10-30 degrees and curving away toward the truss, with a collar where it meets the fruit; and
+// its centreline from where its peduncle_length_m begins (it starts `inside` below) to its end.
+void BuildPeduncle(const StrawberryParams& p, const Resolution& res, Mesh& stalk, std::vector<Vector3f>& centreline) {
     stalk.material = Material{0.55f, 0.03f};
-    if (p.peduncle_length_m <= 0.0) return stalk;
+    if (p.peduncle_length_m <= 0.0) return;
     Rng rng = StreamRng(p.seed, kStalkStream);
     const double radius = p.peduncle_radius_m;
     const double inside = std::min(1.5 * kMm, 0.1 * p.width_m * p.length_to_width);
@@ -798,7 +798,23 @@ Mesh BuildPeduncle(const StrawberryParams& p, const Resolution& res) {
                   static_cast<int>(stalk.positions.size()) - 1);
     stalk.colors.assign(stalk.positions.size(), LinearFromSrgb8(green));
     ComputeVertexNormals(stalk);
-    return stalk;
+
+    // The centreline in kCentrelinePoints equal steps of arc length, by interpolating a fine
+    // table of the curve's arc length.
+    constexpr int kCentrelinePoints = 33;
+    std::vector<Vector3d> curve;
+    std::vector<double> curve_arc{0.0};
+    for (int k = 0; k <= kArcSamples; ++k) {
+        curve.push_back(bezier(double(k) / kArcSamples, scale));
+        if (k > 0) curve_arc.push_back(curve_arc.back() + (curve[k] - curve[k - 1]).norm());
+    }
+    size_t j = 1;
+    for (int i = 0; i < kCentrelinePoints; ++i) {
+        const double s = inside + (curve_arc.back() - inside) * i / (kCentrelinePoints - 1);
+        while (j + 1 < curve.size() && curve_arc[j] < s) ++j;
+        const double t = std::clamp((s - curve_arc[j - 1]) / (curve_arc[j] - curve_arc[j - 1]), 0.0, 1.0);
+        centreline.push_back((curve[j - 1] + t * (curve[j] - curve[j - 1])).cast<float>());
+    }
 }
 
 // Largest extent of the points perpendicular to `axis`, over 180 caliper directions.
@@ -1102,7 +1118,7 @@ Strawberry GenerateStrawberry(const StrawberryParams& p) {
     ComputeVertexNormals(fruit);
     berry.stem = stem.cast<float>();
     berry.tip = rescale(tip).cast<float>();
-    berry.peduncle = BuildPeduncle(p, res);
+    BuildPeduncle(p, res, berry.peduncle, berry.peduncle_centreline);
     return berry;
 }
 

@@ -140,6 +140,9 @@ struct Strawberry {
     Mesh fruit;
     // The fruit stalk, a closed tube from inside the calyx upward; empty if peduncle_length_m = 0.
     Mesh peduncle;
+    // Its axis from where it leaves the calyx (peduncle_length_m from the end) to its far end,
+    // 33 points equally spaced in arc length; empty without a stalk.
+    std::vector<Eigen::Vector3f> peduncle_centreline;
     Eigen::Vector3f stem = Eigen::Vector3f::Zero();  // calyx centre, a vertex of the body
     Eigen::Vector3f tip = Eigen::Vector3f::Zero();   // apex, a vertex of the body
 

@@ -1,12 +1,14 @@
 // `fruit`: groups of mesh or procedural fruit, their placement and orientation.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <tuple>
 #include <utility>
 
+#include "scene/procedural/strawberry.h"
 #include "scene/spec/spec_sections.h"
 
 namespace berrysynth::scene {
@@ -91,11 +93,24 @@ ProceduralBerrySpec ReadProcedural(const SpecReader& r, const YAML::Node& node) 
     }
     p.lod = m.Distribution("lod");
     p.peduncle = m.Bool("peduncle");
-    for (const char* key : {"peduncle_length_m", "peduncle_radius_m"}) {
+    p.picking_offset_m = m.Distribution("picking_offset_m");
+    for (const char* key : {"peduncle_length_m", "peduncle_radius_m", "picking_offset_m"}) {
         if (!p.peduncle && m.Given(key)) {
             r.Fail(m.Given(key), std::string("fruit[].procedural.") + key +
                                      " shapes a stalk that peduncle: false leaves out; keep one");
         }
+    }
+    // The stalk's length when left out: StrawberryParams' default, the same for every shape.
+    const double shortest = p.peduncle_length_m ? p.peduncle_length_m->Lowest() : StrawberryParams{}.peduncle_length_m;
+    const bool stalk = p.peduncle && !(p.peduncle_length_m && p.peduncle_length_m->Highest() == 0);
+    if (stalk && p.picking_offset_m.Highest() > shortest) {
+        char message[320];
+        std::snprintf(message, sizeof message,
+                      "fruit[].procedural.picking_offset_m can be %g m, beyond the shortest stalk (peduncle_length_m "
+                      "can be %g m): the picking point must lie on the stalk; lower picking_offset_m or raise "
+                      "peduncle_length_m's lowest value",
+                      p.picking_offset_m.Highest(), shortest);
+        r.Fail(m.Given("picking_offset_m") ? m.Given("picking_offset_m") : m.Given("peduncle_length_m"), message);
     }
     p.variants = static_cast<int>(m.Integer("variants"));
     return p;

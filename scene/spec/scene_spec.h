@@ -169,6 +169,9 @@ struct ProceduralBerrySpec {
         shoulder_tilt, tip_offset, hue_deg, saturation, value, achene_darkening;
     std::optional<NameChoice> achene_insertion, sepal_attitude;
     bool peduncle{};  // a fruit stalk, as its own instance
+    // Drawn per fruit: its peduncle's picking point, this far along the stalk from the calyx
+    // (DATASET.md version 2); never beyond the shortest stalk the group can draw.
+    Scalar picking_offset_m;
     // 0: every instance draws its own berry. N > 0: the group draws N berries once per run (from
     // the spec seed) and each instance takes one of them, so meshes are generated once and cached.
     int variants{};

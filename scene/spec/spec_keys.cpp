@@ -172,6 +172,7 @@ constexpr Key kSpecKeys[] = {
     {"fruit[].procedural", "peduncle_length_m", kScalar, {0, 0.3}},
     // The generator's radius is above 0; the loader's ranges are closed.
     {"fruit[].procedural", "peduncle_radius_m", kScalar, {1e-4, 0.005}},
+    {"fruit[].procedural", "picking_offset_m", kScalar, {0, 0.3}, "0.01"},
     {"fruit[].procedural", "roughness", kScalar, kFraction},
     {"fruit[].procedural", "specular", kScalar, kFraction},
     {"fruit[].procedural", "notch", kScalar, {0, 0.1}, "0"},

@@ -130,8 +130,12 @@ TEST(AnnotatorTest, KeypointFlagsComeFromTheFirstHitOnTheRay) {
     cut.world_from_object.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
     cut.world_from_object.translation() = Eigen::Vector3d(0.155, 0, 0.3);
     cut.instance_id = 3;
-    // A "peduncle" bead on the stem pole of `fruit`: its front 4 mm before the stem point.
-    stalk.asset = testing::SphereAsset(0.0015, 12, 16, 13);
+    // A "peduncle" bead on the stem pole of `fruit`: its front 4 mm before the stem point; its
+    // axis from its back (at the fruit) to its front.
+    scene::Asset bead = *testing::SphereAsset(0.0015, 12, 16, 13);
+    bead.axis.reset();
+    bead.centreline = {{0, 0, 0.0015f}, {0, 0, -0.0015f}};
+    stalk.asset = std::make_shared<const scene::Asset>(bead);
     stalk.world_from_object.translation() = Eigen::Vector3d(-0.03, 0, 0.2795);
     stalk.category = scene::Category::kPeduncle;
     stalk.fruit_instance_id = 1;

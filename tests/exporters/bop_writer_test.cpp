@@ -114,13 +114,17 @@ TEST(BopWriterTest, ExportAgreesWithTheCocoFiles) {
         EXPECT_EQ(cv::norm(coco_mm, bop_mm, cv::NORM_INF), 0.0);
         EXPECT_EQ(Slurp(out / f.image.file_name), Slurp(scene / "rgb" / (stem + ".png")));
 
+        // BOP objects are the fruit annotations, in order (peduncles are COCO's alone).
+        std::vector<const AnnotationRecord*> fruit_annotations;
+        for (const AnnotationRecord& a : f.annotations) {
+            if (a.fruit) fruit_annotations.push_back(&a);
+        }
         const Json& gts = scene_gt[im];
         const Json& infos = gt_info[im];
-        ASSERT_EQ(gts.size(), f.annotations.size());
-        ASSERT_EQ(infos.size(), f.annotations.size());
-        for (size_t g = 0; g < f.annotations.size(); ++g) {
-            const AnnotationRecord& a = f.annotations[g];
-            ASSERT_TRUE(a.fruit);
+        ASSERT_EQ(gts.size(), fruit_annotations.size());
+        ASSERT_EQ(infos.size(), fruit_annotations.size());
+        for (size_t g = 0; g < fruit_annotations.size(); ++g) {
+            const AnnotationRecord& a = *fruit_annotations[g];
             ++fruit;
             const std::vector<double> r = gts[g]["cam_R_m2c"];
             for (int i = 0; i < 3; ++i) EXPECT_NEAR(r[3 * i + 2], a.fruit->stem_to_tip[i], 1e-6) << a.id;

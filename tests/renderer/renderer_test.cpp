@@ -160,7 +160,7 @@ TEST(RendererTest, AlphaCardLeafMaskIsItsOutline) {
         const Eigen::Vector3d centre = b.Centre().cast<double>();
         frame.world_from_camera = scene::LookAt(centre + Eigen::Vector3d(0, 0, 0.4), centre, Eigen::Vector3d::UnitX());
         scene::Instance inst = At(std::make_shared<const scene::Asset>(opaque ? opaque_leaf : leaf), Eigen::Vector3d::Zero(), 5);
-        inst.category = scene::Category::kLeaf;
+        inst.category = scene::Category::kPlant;
         frame.instances.push_back(inst);
         const RenderedFrame out = renderer.Render(frame);
         pixels[opaque] = cv::countNonZero(out.instance_ids == 5);
@@ -202,7 +202,7 @@ TEST(RendererTest, RasterAndRayCastAgreeAmongAlphaCardLeaves) {
         };
         int cards = 0;
         for (scene::Instance& inst : opaque.instances) {
-            if (inst.category != scene::Category::kLeaf || !inst.asset->mesh.texture) continue;  // the ground has its tile
+            if (inst.category != scene::Category::kPlant || !inst.asset->mesh.texture) continue;  // the ground has its tile
             ++cards;
             scene::Asset a = *inst.asset;
             a.id = scene::NextAssetId();
@@ -211,8 +211,8 @@ TEST(RendererTest, RasterAndRayCastAgreeAmongAlphaCardLeaves) {
         }
         EXPECT_EQ(cards, 3) << "three card plants";
         EXPECT_GT(pixels(out, frame, scene::Category::kFruit), 1000) << "berries in view, frame " << i;
-        const int leaf = pixels(out, frame, scene::Category::kLeaf);
-        const int opaque_leaf = pixels(renderer.Render(opaque), opaque, scene::Category::kLeaf);
+        const int leaf = pixels(out, frame, scene::Category::kPlant);
+        const int opaque_leaf = pixels(renderer.Render(opaque), opaque, scene::Category::kPlant);
         std::printf("frame %lld: leaf pixels %d with alpha, %d as opaque cards; agreement depth %.5f coverage %.5f over %lld pixels\n",
                     static_cast<long long>(i), leaf, opaque_leaf, a.depth_fraction, a.coverage_fraction, static_cast<long long>(a.both));
         EXPECT_GT(opaque_leaf, 1.15 * leaf) << "frame " << i;
@@ -232,7 +232,7 @@ TEST(RendererTest, AlphaCardLeavesPictures) {
     const scene::FrameDescription frame = scene::SampleFrame(spec, assets, 1);
     scene::FrameDescription opaque = frame;
     for (scene::Instance& inst : opaque.instances) {
-        if (inst.category != scene::Category::kLeaf || !inst.asset->mesh.texture) continue;
+        if (inst.category != scene::Category::kPlant || !inst.asset->mesh.texture) continue;
         scene::Asset a = *inst.asset;
         a.id = scene::NextAssetId();
         a.mesh.texture = nullptr;

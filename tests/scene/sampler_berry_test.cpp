@@ -146,5 +146,62 @@ fruit:
     EXPECT_NEAR(static_cast<double>(twelve) / n, 0.75, 0.07);
 }
 
+// picking_offset_m: drawn per stalk from a stream of its own (no fruit moves), its keypoint that
+// far along the stalk's centreline from the calyx, the centreline as long as peduncle_length_m.
+TEST(SamplerBerryTest, PickingOffsetIsDrawnPerStalkAndPlacesThePickingPoint) {
+    const auto spec_with = [](const std::string& offset) {
+        return ParseSceneSpec(R"(
+seed: 3
+camera:
+  intrinsics: {width: 64, height: 48, fx: 60, fy: 60}
+  look_at: {eye: [0, -0.6, 0.1], target: [0, 0, 0.1]}
+fruit:
+  - count: 8
+    procedural: {lod: 0.1, peduncle_length_m: 0.03)" + offset + R"(}
+    position: [{uniform: [-0.2, 0.2]}, {uniform: [-0.2, 0.2]}, 0.1]
+)",
+                              "picking.yaml");
+    };
+    const SceneSpec drawn = spec_with(", picking_offset_m: {uniform: [0.005, 0.025]}");
+    const SceneSpec fixed = spec_with("");
+    const AssetLibrary drawn_assets(drawn), fixed_assets(fixed);
+    double sum = 0;
+    int stalks = 0;
+    for (int64_t i = 0; i < 20; ++i) {
+        const FrameDescription a = SampleFrame(drawn, drawn_assets, i);
+        const FrameDescription b = SampleFrame(fixed, fixed_assets, i);
+        ASSERT_EQ(a.instances.size(), b.instances.size());
+        for (size_t k = 0; k < a.instances.size(); ++k) {
+            EXPECT_TRUE(a.instances[k].world_from_object.isApprox(b.instances[k].world_from_object, 0));
+            if (a.instances[k].category != Category::kPeduncle) continue;
+            const Instance& stalk = a.instances[k];
+            EXPECT_EQ(b.instances[k].picking_offset_m, 0.01);  // the default
+            EXPECT_GE(stalk.picking_offset_m, 0.005);
+            EXPECT_LT(stalk.picking_offset_m, 0.025);
+            sum += stalk.picking_offset_m;
+            ++stalks;
+            // The keypoints: calyx, picking point, end, along a centreline 3 cm long.
+            const std::vector<Eigen::Vector3f>& c = stalk.asset->centreline;
+            double length = 0, to_picking = -1;
+            const std::vector<Eigen::Vector3f> points = ModelKeypoints(stalk);
+            ASSERT_EQ(points.size(), 3u);
+            for (size_t j = 1; j < c.size(); ++j) {
+                const Eigen::Vector3f d = c[j] - c[j - 1];
+                const float t = d.dot(points[1] - c[j - 1]) / d.squaredNorm();
+                if (to_picking < 0 && t >= 0 && t <= 1 && (c[j - 1] + t * d - points[1]).norm() < 1e-6) {
+                    to_picking = length + t * d.norm();
+                }
+                length += d.norm();
+            }
+            EXPECT_NEAR(length, 0.03, 1e-4);
+            EXPECT_NEAR(to_picking, stalk.picking_offset_m, 1e-6);
+            EXPECT_EQ(points[0], c.front());
+            EXPECT_EQ(points[2], c.back());
+        }
+    }
+    ASSERT_EQ(stalks, 160);
+    EXPECT_NEAR(sum / stalks, 0.015, 0.0015);  // uniform's mean; sd of the mean 0.00046
+}
+
 }  // namespace
 }  // namespace berrysynth::scene

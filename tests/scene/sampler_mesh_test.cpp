@@ -257,7 +257,7 @@ TEST(SamplerMeshTest, FoliageMaterialIsDrawnPerPlant) {
         ASSERT_EQ(a.instances.size(), b.instances.size());
         for (size_t k = 0; k < a.instances.size(); ++k) {
             EXPECT_EQ(a.instances[k].world_from_object.matrix(), b.instances[k].world_from_object.matrix());
-            if (b.instances[k].category != Category::kLeaf) continue;
+            if (b.instances[k].category != Category::kPlant) continue;
             EXPECT_FALSE(a.instances[k].material.roughness);
             ASSERT_TRUE(b.instances[k].material.roughness && b.instances[k].material.specular);
             EXPECT_FLOAT_EQ(*b.instances[k].material.specular, 0.01f);

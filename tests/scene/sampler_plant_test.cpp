@@ -29,7 +29,7 @@ foliage:
 
 const Mesh& PlantMesh(const FrameDescription& f) {
     for (const Instance& inst : f.instances) {
-        if (inst.category == Category::kLeaf) return inst.asset->mesh;
+        if (inst.category == Category::kPlant) return inst.asset->mesh;
     }
     ADD_FAILURE() << "the frame has no plant";
     static const Mesh kNone;

@@ -24,7 +24,7 @@ TEST(SamplerTest, BerriesOnPlantsHangOnRisingStalksClearOfTheLeaves) {
         for (const Instance& inst : f.instances) {
             if (inst.category == Category::kFruit) fruit.push_back(&inst);
             if (inst.category == Category::kPeduncle) stalks.push_back(&inst);
-            if (inst.category == Category::kLeaf) plants.push_back(&inst);
+            if (inst.category == Category::kPlant) plants.push_back(&inst);
         }
         ASSERT_EQ(plants.size(), 3u);
         ASSERT_GE(fruit.size(), 6u);
