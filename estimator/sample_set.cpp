@@ -122,6 +122,7 @@ SampleSet LoadSampleSet(const fs::path& dataset_dir, const ModelConfig& config,
     LoadStats& st = stats ? *stats : local;
     st = LoadStats{};
     st.frames = static_cast<int64_t>(dataset.frames.size());
+    st.unfinished = dataset.unfinished;
     std::vector<std::vector<const exporters::AnnotationRecord*>> fruit(dataset.frames.size());
     for (size_t f = 0; f < dataset.frames.size(); ++f) {
         for (const exporters::AnnotationRecord& a : dataset.frames[f].annotations) {

@@ -7,9 +7,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "estimator/model_config.h"
+#include "exporters/dataset.h"
 #include "scene/camera.h"
 
 namespace berrysynth::estimator {
@@ -56,9 +58,11 @@ struct LoadStats {
     int64_t frames = 0, fruit = 0, kept = 0;
     int64_t dropped_visibility = 0, dropped_area = 0;
     double seconds = 0;
+    std::optional<exporters::RunProgress> unfinished;  // a stopped run: its finished frames only
 };
 
-// Reads DATASET_DIR/annotations.json and every frame's images; throws Error naming the file on
+// Reads the dataset (exporters::ReadDataset: a stopped run's finished frames where there is no
+// annotations.json yet) and every frame's images; throws Error naming the file on
 // a missing or unreadable image. Frames are decoded on `threads` threads; the result does not
 // depend on the thread count.
 SampleSet LoadSampleSet(const std::filesystem::path& dataset_dir, const ModelConfig& config,

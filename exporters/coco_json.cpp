@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "exporters/dataset_writer.h"
 #include "scene/error.h"
 
 namespace berrysynth::exporters {
@@ -326,11 +327,25 @@ Dataset DatasetFromJson(const std::string& text, const std::string& source) {
 
 Dataset ReadDataset(const std::filesystem::path& dataset_dir) {
     const std::filesystem::path path = dataset_dir / "annotations.json";
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec) &&
+        std::filesystem::is_regular_file(dataset_dir / ".berrysynth" / "run.json", ec)) {
+        const RunManifest manifest = ReadRunManifest(dataset_dir);
+        Dataset d = JoinFrames(dataset_dir, manifest, CommittedFrames(dataset_dir));
+        d.unfinished = RunProgress{static_cast<int64_t>(d.frames.size()), manifest.frame_count};
+        return d;
+    }
     std::ifstream in(path, std::ios::binary);
     if (!in) ThrowBadInput(path.string() + ": cannot read (is this a berrysynth dataset folder?)");
     std::stringstream text;
     text << in.rdbuf();
     return DatasetFromJson(text.str(), path.string());
+}
+
+std::string UnfinishedRunNote(const std::filesystem::path& dataset_dir, const RunProgress& progress) {
+    return dataset_dir.string() + ": unfinished run: " + std::to_string(progress.finished) + " of " +
+           std::to_string(progress.frame_count) +
+           " frames finished (annotations.json is written when `render --resume` completes it)";
 }
 
 }  // namespace berrysynth::exporters

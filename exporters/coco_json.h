@@ -15,7 +15,12 @@ FrameRecord FrameRecordFromJson(const std::string& text, const std::string& sour
 std::string DatasetToJson(const Dataset& dataset);
 Dataset DatasetFromJson(const std::string& text, const std::string& source);
 
-// Reads OUT/annotations.json; throws Error with the path on failure.
+// Reads OUT/annotations.json; throws Error with the path on failure. Where a run stopped before
+// writing it (a kill, a full disk), reads the frames it finished from its journal
+// (dataset_writer.h) instead, as annotations.json will hold them, and sets `unfinished`.
 Dataset ReadDataset(const std::filesystem::path& dataset_dir);
+// "OUT: unfinished run: K of N frames finished (annotations.json is written when `render
+// --resume` completes it)", for the commands to print on stderr.
+std::string UnfinishedRunNote(const std::filesystem::path& dataset_dir, const RunProgress& progress);
 
 }  // namespace berrysynth::exporters

@@ -92,9 +92,18 @@ struct DatasetInfo {
     bool operator==(const DatasetInfo&) const = default;
 };
 
+// How far a run got that stopped before writing annotations.json (DATASET.md "Layout").
+struct RunProgress {
+    int64_t finished = 0;     // frames committed to the run's journal
+    int64_t frame_count = 0;  // frames the run renders
+    bool operator==(const RunProgress&) const = default;
+};
+
 struct Dataset {
     DatasetInfo info;
     std::vector<FrameRecord> frames;
+    // Set when read from a stopped run's journal: `frames` are its finished frames only.
+    std::optional<RunProgress> unfinished;
     bool operator==(const Dataset&) const = default;
 };
 

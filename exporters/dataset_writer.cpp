@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -88,17 +89,15 @@ DatasetWriter::DatasetWriter(fs::path dir, OutputMode mode, const RunManifest& m
         if (!fs::is_regular_file(journal / "run.json")) {
             ThrowBadInput(dir_.string() + ": nothing to resume (no .berrysynth/run.json); run without --resume");
         }
-        const auto old = nlohmann::json::parse(ReadFile(journal / "run.json"), nullptr, false);
-        if (old.is_discarded() || old.value("spec_sha256", "") != manifest_.spec_sha256 ||
-            old.value("seed", uint64_t{0}) != manifest_.seed || old.value("first_frame", int64_t{-1}) != manifest_.first_frame ||
-            old.value("frame_count", int64_t{-1}) != manifest_.frame_count || old.value("bop", false) != manifest_.bop ||
-            old.value("wagner", false) != manifest_.wagner) {
+        const RunManifest old = ReadRunManifest(dir_);
+        if (old.spec_sha256 != manifest_.spec_sha256 || old.seed != manifest_.seed ||
+            old.first_frame != manifest_.first_frame || old.frame_count != manifest_.frame_count ||
+            old.bop != manifest_.bop || old.wagner != manifest_.wagner) {
             ThrowBadInput(dir_.string() + ": was started with a different spec, seed, frame range or --format; resume with the same arguments, or use --force to start over");
         }
-        manifest_.date_created = old.value("date_created", manifest_.date_created);
+        manifest_.date_created = old.date_created;
+        for (int64_t i : CommittedFrames(dir_)) done_.insert(i);
         for (const auto& entry : fs::directory_iterator(journal / "frames")) {
-            const std::string name = entry.path().filename().string();
-            if (entry.path().extension() == ".json") done_.insert(std::stoll(entry.path().stem().string()));
             if (entry.path().extension() == ".tmp") fs::remove(entry.path());
         }
         // A kill mid-write leaves a half-written image or index; its frame is rendered again.
@@ -161,7 +160,7 @@ renderer::StageTimes DatasetWriter::WriteFrame(const scene::FrameDescription& fr
     }
     if (bop_) bop_->WriteFrame(frame, rendered, record, depth_units);
     // The record is the commit point: a frame without one is rendered again on --resume.
-    WriteFileAtomically(dir_ / ".berrysynth" / "frames" / (stem + ".json"), FrameRecordToJson(record));
+    WriteFileAtomically(dir_ / FrameRecordName(frame.frame_index), FrameRecordToJson(record));
     lap(t.write_ms);
     std::lock_guard lock(mutex_);
     done_.insert(frame.frame_index);
@@ -169,18 +168,62 @@ renderer::StageTimes DatasetWriter::WriteFrame(const scene::FrameDescription& fr
 }
 
 void DatasetWriter::Finish() {
-    Dataset d;
-    d.info.generator = std::string("berrysynth ") + BERRYSYNTH_VERSION;
-    d.info.date_created = manifest_.date_created;
-    d.info.seed = manifest_.seed;
-    d.info.scene_spec_sha256 = manifest_.spec_sha256;
-    for (int64_t i = manifest_.first_frame; i < manifest_.first_frame + manifest_.frame_count; ++i) {
-        const fs::path record = dir_ / ".berrysynth" / "frames" / (FrameStem(i) + ".json");
-        d.frames.push_back(FrameRecordFromJson(ReadFile(record), record.string()));
-    }
+    std::vector<int64_t> frames;
+    for (int64_t i = manifest_.first_frame; i < manifest_.first_frame + manifest_.frame_count; ++i) frames.push_back(i);
+    const Dataset d = JoinFrames(dir_, manifest_, frames);
     if (bop_) bop_->Finish(manifest_.first_frame, manifest_.frame_count);
     if (manifest_.wagner) WriteWagnerDataset(dir_, d);
     WriteFileAtomically(dir_ / "annotations.json", DatasetToJson(d));
+}
+
+std::string FrameRecordName(int64_t frame_index) { return ".berrysynth/frames/" + FrameStem(frame_index) + ".json"; }
+
+RunManifest ReadRunManifest(const fs::path& dir) {
+    const fs::path path = dir / ".berrysynth" / "run.json";
+    const auto j = nlohmann::json::parse(ReadFile(path), nullptr, false);
+    if (!j.is_object()) ThrowBadInput(path.string() + ": not a run manifest (JSON object); render again with --force");
+    // Values no run writes where a key is missing, so that such a manifest matches no resume.
+    RunManifest m;
+    m.spec_sha256 = j.value("spec_sha256", "");
+    m.seed = j.value("seed", uint64_t{0});
+    m.first_frame = j.value("first_frame", int64_t{-1});
+    m.frame_count = j.value("frame_count", int64_t{-1});
+    m.date_created = j.value("date_created", "");
+    m.bop = j.value("bop", false);
+    m.wagner = j.value("wagner", false);
+    return m;
+}
+
+std::vector<int64_t> CommittedFrames(const fs::path& dir) {
+    const fs::path journal = dir / ".berrysynth" / "frames";
+    std::vector<int64_t> frames;
+    std::error_code ec;
+    for (fs::directory_iterator it(journal, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string stem = it->path().stem().string();
+        // Skips N.json.tmp, a record in flight, and whatever berrysynth did not write.
+        if (it->path().extension() != ".json" || stem.empty() || stem.size() > 18 ||
+            stem.find_first_not_of("0123456789") != std::string::npos) {
+            continue;
+        }
+        frames.push_back(std::stoll(stem));
+    }
+    if (ec) ThrowIo("cannot read " + journal.string() + ": " + ec.message());
+    std::sort(frames.begin(), frames.end());
+    return frames;
+}
+
+Dataset JoinFrames(const fs::path& dir, const RunManifest& manifest, const std::vector<int64_t>& frames) {
+    Dataset d;
+    d.info.generator = std::string("berrysynth ") + BERRYSYNTH_VERSION;
+    d.info.date_created = manifest.date_created;
+    d.info.seed = manifest.seed;
+    d.info.scene_spec_sha256 = manifest.spec_sha256;
+    d.frames.reserve(frames.size());
+    for (int64_t i : frames) {
+        const fs::path record = dir / FrameRecordName(i);
+        d.frames.push_back(FrameRecordFromJson(ReadFile(record), record.string()));
+    }
+    return d;
 }
 
 }  // namespace berrysynth::exporters

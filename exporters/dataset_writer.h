@@ -10,6 +10,7 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "exporters/dataset.h"
 #include "renderer/rendered_frame.h"
@@ -62,6 +63,20 @@ private:
     mutable std::mutex mutex_;
     std::unique_ptr<BopWriter> bop_;  // null unless manifest.bop
 };
+
+// Reading the journal, one way for --resume, for Finish and for the reader of a stopped run
+// (coco_json.h ReadDataset), so that all three see the same frames.
+//
+// ".berrysynth/frames/000042.json": a frame's record, relative to the dataset folder.
+std::string FrameRecordName(int64_t frame_index);
+// OUT/.berrysynth/run.json; throws Error (bad input) naming the file when it cannot be read.
+RunManifest ReadRunManifest(const std::filesystem::path& dir);
+// The frames with a record, in frame order. A frame in flight (images written, no record) is
+// not among them; a record is written after its images, so every frame listed is whole.
+std::vector<int64_t> CommittedFrames(const std::filesystem::path& dir);
+// The records of `frames` joined into the dataset that annotations.json holds.
+Dataset JoinFrames(const std::filesystem::path& dir, const RunManifest& manifest,
+                   const std::vector<int64_t>& frames);
 
 // Writes `bytes` to `path` through a temporary file and a rename; throws Error (I/O) naming
 // the path and the system's reason (for example "No space left on device").

@@ -9,7 +9,7 @@ add_executable(berrysynth ${sources})
 target_link_libraries(berrysynth PRIVATE berrysynth_pipeline berrysynth_analysis CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_executable(berrysynth-estimator ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${estimator_sources})
 target_compile_definitions(berrysynth-estimator PRIVATE BERRYSYNTH_ESTIMATOR)
-target_link_libraries(berrysynth-estimator PRIVATE berrysynth_estimator CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(berrysynth-estimator PRIVATE berrysynth_estimator berrysynth_exporters CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(berrysynth berrysynth-estimator)
 
 # Google Benchmark micro-benchmarks (not tests: they print numbers, nothing asserts a time).

@@ -5,6 +5,7 @@
 #include "estimator/evaluator.h"
 #include "estimator/orientation_model.h"
 #include "estimator/sample_set.h"
+#include "exporters/coco_json.h"
 #include "tools/commands.h"
 
 namespace berrysynth::tools {
@@ -32,8 +33,13 @@ Command AddEvalCommand(CLI::App& app) {
             const estimator::OrientationModel model =
                 estimator::OrientationModel::Load(args->model);
             const estimator::ModelInfo& info = model.info();
-            const estimator::SampleSet set =
-                estimator::LoadSampleSet(args->dataset, info.config, info.filter, DefaultThreads());
+            estimator::LoadStats stats;
+            const estimator::SampleSet set = estimator::LoadSampleSet(
+                args->dataset, info.config, info.filter, DefaultThreads(), &stats);
+            if (stats.unfinished) {  // even with -q, as in train
+                std::fprintf(stderr, "%s\n",
+                             exporters::UnfinishedRunNote(args->dataset, *stats.unfinished).c_str());
+            }
             const estimator::Evaluation e = estimator::Evaluate(model, set, args->threads);
             estimator::WriteEvaluation(args->out, model, set, e, args->dataset);
             if (!args->quiet) {

@@ -37,6 +37,7 @@ Command AddPreviewCommand(CLI::App& app) {
         ->check(CLI::Range(64, 4096));
     return {sub, [args] {
                 const exporters::Dataset dataset = exporters::ReadDataset(args->dir);
+                if (dataset.unfinished) std::cerr << exporters::UnfinishedRunNote(args->dir, *dataset.unfinished) << "\n";
                 const std::vector<int64_t> frames =
                     args->frames.empty() ? analysis::SpreadFrames(dataset, args->count)
                                          : args->frames;

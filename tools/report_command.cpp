@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "exporters/analysis/report.h"
+#include "exporters/coco_json.h"
 #include "tools/commands.h"
 
 namespace berrysynth::tools {
@@ -25,7 +26,9 @@ Command AddReportCommand(CLI::App& app) {
                     "Width of each preview panel in pixels")
         ->check(CLI::Range(64, 4096));
     return {sub, [args] {
-                analysis::WriteReport(args->dir, args->out, args->options);
+                if (const auto unfinished = analysis::WriteReport(args->dir, args->out, args->options)) {
+                    std::cerr << exporters::UnfinishedRunNote(args->dir, *unfinished) << "\n";
+                }
                 std::cout << "report: wrote " << args->out << "\n";
                 return 0;
             }};

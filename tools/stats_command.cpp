@@ -21,6 +21,7 @@ Command AddStatsCommand(CLI::App& app) {
         ->required();
     return {sub, [args] {
                 const exporters::Dataset dataset = exporters::ReadDataset(args->dir);
+                if (dataset.unfinished) std::cerr << exporters::UnfinishedRunNote(args->dir, *dataset.unfinished) << "\n";
                 const analysis::DatasetStats stats = analysis::ComputeStats(dataset);
                 const auto written = analysis::WriteStats(stats, args->out);
                 std::cout << "stats: " << stats.images << " images, " << stats.annotations

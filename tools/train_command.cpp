@@ -6,6 +6,7 @@
 #include "estimator/orientation_model.h"
 #include "estimator/sample_set.h"
 #include "estimator/trainer.h"
+#include "exporters/coco_json.h"
 #include "tools/commands.h"
 
 namespace berrysynth::tools {
@@ -105,6 +106,11 @@ Command AddTrainCommand(CLI::App& app) {
             estimator::LoadStats stats;
             const estimator::SampleSet set =
                 estimator::LoadSampleSet(a.dataset, a.config, a.filter, DefaultThreads(), &stats);
+            // Even with -q: a model trained on part of a run should not pass unnoticed.
+            if (stats.unfinished) {
+                std::fprintf(stderr, "%s\n",
+                             exporters::UnfinishedRunNote(a.dataset, *stats.unfinished).c_str());
+            }
             if (!a.quiet) {
                 std::fprintf(
                     stderr,

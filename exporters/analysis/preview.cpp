@@ -416,6 +416,11 @@ cv::Mat RenderContactSheet(const fs::path& dir, const exporters::Dataset& datase
     rows.push_back(RenderPreviewLegend(width));
     for (int64_t index : frame_indices) {
         auto it = by_index.find(index);
+        if (it == by_index.end() && dataset.unfinished) {
+            ThrowBadInput(dir.string() + ": no finished frame with index " + std::to_string(index) +
+                          " (the run is unfinished: " + std::to_string(dataset.unfinished->finished) +
+                          " of " + std::to_string(dataset.unfinished->frame_count) + " frames finished)");
+        }
         if (it == by_index.end()) {
             const std::string range = dataset.frames.empty()
                                           ? "the dataset has no frames"

@@ -212,6 +212,12 @@ std::string RenderReportHtml(const fs::path& dir, const exporters::Dataset& data
       << "; seed " << dataset.info.seed << "; format version " << dataset.info.format_version
       << "; scene spec sha256 <code>" << HtmlEscape(dataset.info.scene_spec_sha256)
       << "</code></p>\n";
+    if (dataset.unfinished) {
+        h << "<p><strong>Unfinished run:</strong> " << dataset.unfinished->finished << " of "
+          << dataset.unfinished->frame_count
+          << " frames finished, and this page shows those only; <code>annotations.json</code> "
+             "is written when <code>berrysynth render --resume</code> completes the run.</p>\n";
+    }
 
     h << "<h2>Statistics</h2>\n" << Tables(dataset, stats);
 
@@ -250,7 +256,8 @@ std::string RenderReportHtml(const fs::path& dir, const exporters::Dataset& data
     return h.str();
 }
 
-void WriteReport(const fs::path& dir, const fs::path& output, const ReportOptions& options) {
+std::optional<exporters::RunProgress> WriteReport(const fs::path& dir, const fs::path& output,
+                                                  const ReportOptions& options) {
     const exporters::Dataset dataset = exporters::ReadDataset(dir);
     const DatasetStats stats = ComputeStats(dataset);
     const std::string html = RenderReportHtml(dir, dataset, stats, options);
@@ -262,6 +269,7 @@ void WriteReport(const fs::path& dir, const fs::path& output, const ReportOption
                           ": cannot create the folder for the report: " + ec.message());
     }
     exporters::WriteFileAtomically(output, html);
+    return dataset.unfinished;
 }
 
 }  // namespace berrysynth::analysis

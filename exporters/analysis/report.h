@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "exporters/analysis/stats.h"
@@ -21,9 +22,11 @@ struct ReportOptions {
 std::string RenderReportHtml(const std::filesystem::path& dataset_dir, const exporters::Dataset& dataset,
                              const DatasetStats& stats, const ReportOptions& options);
 
-// Reads the dataset, renders the page and writes it to `output` (its folder is created).
-void WriteReport(const std::filesystem::path& dataset_dir, const std::filesystem::path& output,
-                 const ReportOptions& options);
+// Reads the dataset, renders the page and writes it to `output` (its folder is created);
+// returns how far the run got where it is unfinished (the page says so too).
+std::optional<exporters::RunProgress> WriteReport(const std::filesystem::path& dataset_dir,
+                                                  const std::filesystem::path& output,
+                                                  const ReportOptions& options);
 
 // Standard base64 (RFC 4648, with padding), for data URIs.
 std::string Base64(const std::string& bytes);

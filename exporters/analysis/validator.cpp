@@ -11,6 +11,7 @@
 
 #include "exporters/annotator.h"
 #include "exporters/coco_json.h"
+#include "exporters/dataset_writer.h"
 #include "scene/error.h"
 #include "scene/orientation.h"
 #include "scene/parallel.h"
@@ -64,15 +65,16 @@ bool SameMask(const exporters::Rle& rle, const cv::Mat& ids, uint16_t id, int64_
 
 class FrameChecker {
 public:
-    FrameChecker(const fs::path& dir, const exporters::FrameRecord& frame, std::vector<Problem>& out)
-        : dir_(dir), frame_(frame), out_(out) {}
+    // `labels`: the file that holds the frame's labels, for the problems found in them.
+    FrameChecker(const fs::path& dir, const exporters::FrameRecord& frame, std::string labels, std::vector<Problem>& out)
+        : dir_(dir), frame_(frame), labels_(std::move(labels)), out_(out) {}
 
     void Run() {
         const exporters::ImageRecord& im = frame_.image;
         if (im.id != im.frame_index + 1) Report(im.file_name, im.id, "image id", "frame_index + 1 = " + std::to_string(im.frame_index + 1), std::to_string(im.id));
         const bool raw_depth = im.depth_alignment == "depth";
-        if (!raw_depth && im.depth_alignment != "aligned_to_color") Report("annotations.json", im.id, "depth_alignment", "aligned_to_color or depth", im.depth_alignment);
-        if (raw_depth != im.depth_camera.has_value()) Report("annotations.json", im.id, "depth_camera", raw_depth ? "present with depth_alignment depth" : "absent unless depth_alignment is depth", raw_depth ? "absent" : "present");
+        if (!raw_depth && im.depth_alignment != "aligned_to_color") Report(labels_, im.id, "depth_alignment", "aligned_to_color or depth", im.depth_alignment);
+        if (raw_depth != im.depth_camera.has_value()) Report(labels_, im.id, "depth_camera", raw_depth ? "present with depth_alignment depth" : "absent unless depth_alignment is depth", raw_depth ? "absent" : "present");
         const cv::Size size(im.width, im.height);
         CheckRgb(im.file_name, size);
         // A raw depth stream has the depth imager's own size.
@@ -152,12 +154,12 @@ private:
         std::ostringstream e, f;
         e << expected.transpose().format(Eigen::IOFormat(8, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]"));
         f << found.transpose().format(Eigen::IOFormat(8, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]"));
-        Report("annotations.json", id, what, e.str(), f.str());
+        Report(labels_, id, what, e.str(), f.str());
     }
 
     void CheckAnnotation(const exporters::AnnotationRecord& a, const cv::Mat& ids, const std::vector<int64_t>& id_pixels, const cv::Mat& depth) {
         const exporters::ImageRecord& im = frame_.image;
-        const std::string file = "annotations.json";
+        const std::string& file = labels_;
         if (a.id < 1) Report(file, a.id, "id must be >= 1 (pycocotools never matches id 0)");
         if (a.category_id != 1) Report(file, a.id, "category_id", "1 (strawberry)", std::to_string(a.category_id));
         if (a.segmentation.height != im.height || a.segmentation.width != im.width) {
@@ -244,6 +246,7 @@ private:
 
     const fs::path& dir_;
     const exporters::FrameRecord& frame_;
+    const std::string labels_;
     std::vector<Problem>& out_;
 };
 
@@ -265,8 +268,11 @@ std::string ValidationReportToJson(const ValidationReport& report) {
                             {"expected", text_or_null(p.expected)},
                             {"found", text_or_null(p.found)}});
     }
+    const Json unfinished = report.unfinished ? Json{{"finished", report.unfinished->finished},
+                                                     {"frame_count", report.unfinished->frame_count}}
+                                              : Json(nullptr);
     return Json{{"images", report.images}, {"annotations", report.annotations}, {"problems", problems},
-                {"ok", report.problems.empty()}}
+                {"unfinished", unfinished}, {"ok", report.ok()}}
         .dump(1);
 }
 
@@ -279,17 +285,21 @@ ValidationReport ValidateDataset(const fs::path& dir, int threads) {
         report.problems.push_back({"annotations.json", 0, e.what()});
         return report;
     }
+    report.unfinished = d.unfinished;
+    const auto labels = [&](const exporters::FrameRecord& f) {
+        return d.unfinished ? exporters::FrameRecordName(f.image.frame_index) : std::string("annotations.json");
+    };
     std::map<int64_t, int> seen;
     for (const exporters::FrameRecord& f : d.frames) {
         ++report.images;
         for (const exporters::AnnotationRecord& a : f.annotations) {
             ++report.annotations;
-            if (++seen[a.id] == 2) report.problems.push_back({"annotations.json", a.id, "duplicate annotation id"});
+            if (++seen[a.id] == 2) report.problems.push_back({labels(f), a.id, "duplicate annotation id"});
         }
     }
     std::vector<std::vector<Problem>> per_frame(d.frames.size());
     scene::ParallelFor(d.frames.size(), threads,
-                       [&](size_t i) { FrameChecker(dir, d.frames[i], per_frame[i]).Run(); });
+                       [&](size_t i) { FrameChecker(dir, d.frames[i], labels(d.frames[i]), per_frame[i]).Run(); });
     for (auto& p : per_frame) report.problems.insert(report.problems.end(), p.begin(), p.end());
     return report;
 }

@@ -2,8 +2,11 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "exporters/dataset.h"
 
 namespace berrysynth::analysis {
 
@@ -21,11 +24,16 @@ struct ValidationReport {
     std::vector<Problem> problems;
     long long images = 0;
     long long annotations = 0;
+    // A stopped run (no annotations.json): its finished frames are checked, each against its
+    // journal record; the frames not yet rendered are no problem, but the dataset is not ok.
+    std::optional<exporters::RunProgress> unfinished;
+    bool ok() const { return problems.empty() && !unfinished; }
 };
 
 ValidationReport ValidateDataset(const std::filesystem::path& dir, int threads);
-// {"images", "annotations", "problems": [{"file", "id", "what", "expected", "found"}], "ok"};
-// id, expected and found are null where ToString() leaves them out.
+// {"images", "annotations", "problems": [{"file", "id", "what", "expected", "found"}],
+// "unfinished", "ok"}; id, expected and found are null where ToString() leaves them out;
+// unfinished is {"finished", "frame_count"} for a stopped run, else null.
 std::string ValidationReportToJson(const ValidationReport& report);
 
 }  // namespace berrysynth::analysis

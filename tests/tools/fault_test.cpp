@@ -17,6 +17,8 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -244,6 +246,131 @@ TEST_F(FaultTest, KillNineAtAnyMomentThenResumeEqualsAnUninterruptedRun) {
         EXPECT_EQ(TreeDifference(reference, out), "")
             << "the resumed dataset differs from an uninterrupted run";
     }
+}
+
+// Issue 21 item 8: the frames a stopped run finished are a dataset that validate, stats, preview,
+// report, train and eval read (from the journal, since annotations.json is written only at the end),
+// each saying on stderr that the run is unfinished; --resume then ends as an uninterrupted run.
+TEST_F(FaultTest, StoppedRunIsReadableThenResumeEqualsAnUninterruptedRun) {
+    constexpr int kFrames = 16;
+    const fs::path scratch = ScratchDir();
+    const fs::path reference = scratch / "reference", out = scratch / "out";
+    const CommandResult whole = RunBerrysynth(RenderArgs(reference, kFrames));
+    ASSERT_EQ(whole.exit_code, 0) << whole.output;
+    {
+        Child child({"render", kSpec, "-o", out.string(), "-n", std::to_string(kFrames),
+                     "--threads", "2", "-q"},
+                    scratch / "render.log");
+        while (child.Running() && CountRecords(out) < 4) {
+            std::this_thread::sleep_for(std::chrono::microseconds(200));
+        }
+        child.Kill();
+    }
+    ASSERT_FALSE(fs::exists(out / "annotations.json")) << "the run ended before it was killed";
+    const std::vector<std::string> stems = RecordStems(out);
+    const std::set<std::string> committed(stems.begin(), stems.end());
+    const size_t finished = committed.size();
+    ASSERT_GE(finished, 4u);
+    ASSERT_LT(finished, static_cast<size_t>(kFrames));
+    const std::string note = out.string() + ": unfinished run: " + std::to_string(finished) +
+                             " of " + std::to_string(kFrames) +
+                             " frames finished (annotations.json is written when `render "
+                             "--resume` completes it)";
+    const auto is_finished = [&](int64_t frame) {
+        char stem[32];
+        std::snprintf(stem, sizeof stem, "%06lld", static_cast<long long>(frame));
+        return committed.count(stem) > 0;
+    };
+    // What the finished frames hold, from the uninterrupted run's annotations.json.
+    const nlohmann::json all = nlohmann::json::parse(Slurp(reference / "annotations.json"));
+    std::set<int64_t> finished_ids;
+    for (const auto& im : all["images"]) {
+        if (is_finished(im["frame_index"])) finished_ids.insert(im["id"].get<int64_t>());
+    }
+    size_t finished_annotations = 0;
+    for (const auto& a : all["annotations"]) finished_annotations += finished_ids.count(a["image_id"]);
+    ASSERT_EQ(finished_ids.size(), finished);
+
+    // validate checks the finished frames, and exits 4: the dataset lacks frames. Its JSON goes
+    // to stdout, the note to stderr.
+    const fs::path err = scratch / "validate.err";
+    const CommandResult json = RunShell("{ cd " + Quoted(SourceDir()) + " && " +
+                                        Quoted(BerrysynthBinary()) + " validate --json " +
+                                        Quoted(out) + " 2>" + Quoted(err) + "; }");
+    EXPECT_EQ(json.exit_code, 4) << json.output;
+    const nlohmann::json report = nlohmann::json::parse(json.output, nullptr, false);
+    ASSERT_FALSE(report.is_discarded()) << json.output;
+    EXPECT_EQ(report["images"], finished);
+    EXPECT_EQ(report["annotations"], finished_annotations);
+    EXPECT_EQ(report["problems"], nlohmann::json::array());
+    EXPECT_EQ(report["unfinished"], nlohmann::json({{"finished", finished}, {"frame_count", kFrames}}));
+    EXPECT_EQ(report["ok"], false);
+    EXPECT_EQ(Slurp(err), note + "\n");
+    const CommandResult validate = RunBerrysynth("validate " + Quoted(out));
+    EXPECT_EQ(validate.exit_code, 4) << validate.output;
+    EXPECT_NE(validate.output.find(note), std::string::npos) << validate.output;
+    EXPECT_NE(validate.output.find(std::to_string(finished) + " images, " +
+                                   std::to_string(finished_annotations) +
+                                   " annotations, 0 problems; unfinished run: " +
+                                   std::to_string(finished) + " of " + std::to_string(kFrames)),
+              std::string::npos)
+        << validate.output;
+
+    // A wrong label in a finished frame is a problem, named by the record that holds it.
+    const fs::path broken = scratch / "broken";
+    fs::copy(out, broken, fs::copy_options::recursive);
+    const fs::path record = broken / ".berrysynth" / "frames" / (stems.front() + ".json");
+    std::string text = Slurp(record);
+    const size_t at = text.find("\"area\":");
+    ASSERT_NE(at, std::string::npos);
+    text.insert(text.find_first_of("0123456789", at), "9");
+    std::ofstream(record, std::ios::binary) << text;
+    const CommandResult bad = RunBerrysynth("validate " + Quoted(broken));
+    EXPECT_EQ(bad.exit_code, 4) << bad.output;
+    EXPECT_NE(bad.output.find(".berrysynth/frames/" + stems.front() + ".json: id "),
+              std::string::npos)
+        << bad.output;
+
+    const CommandResult stats = RunBerrysynth("stats " + Quoted(out) + " -o " + Quoted(scratch / "stats"));
+    EXPECT_EQ(stats.exit_code, 0) << stats.output;
+    EXPECT_NE(stats.output.find(note), std::string::npos) << stats.output;
+    EXPECT_NE(stats.output.find("stats: " + std::to_string(finished) + " images, " +
+                                std::to_string(finished_annotations) + " annotations"),
+              std::string::npos)
+        << stats.output;
+
+    const fs::path sheet = scratch / "preview.png";
+    const CommandResult preview = RunBerrysynth("preview " + Quoted(out) + " -o " + Quoted(sheet) + " --count 2 --panel-width 64");
+    EXPECT_EQ(preview.exit_code, 0) << preview.output;
+    EXPECT_NE(preview.output.find(note), std::string::npos) << preview.output;
+    EXPECT_EQ(PngProblem(sheet), "");
+    int64_t missing = 0;  // the first frame not finished
+    while (is_finished(missing)) ++missing;
+    const CommandResult absent = RunBerrysynth("preview " + Quoted(out) + " -o " + Quoted(scratch / "p2.png") + " --frames " + std::to_string(missing));
+    EXPECT_EQ(absent.exit_code, 2) << absent.output;
+    EXPECT_NE(absent.output.find("no finished frame with index " + std::to_string(missing)), std::string::npos) << absent.output;
+
+    const CommandResult report_page = RunBerrysynth("report " + Quoted(out) + " -o " + Quoted(scratch / "report.html") + " --count 1 --panel-width 64");
+    EXPECT_EQ(report_page.exit_code, 0) << report_page.output;
+    EXPECT_NE(report_page.output.find(note), std::string::npos) << report_page.output;
+    EXPECT_NE(Slurp(scratch / "report.html").find("Unfinished run:</strong> " + std::to_string(finished) + " of "), std::string::npos);
+
+    const CommandResult train = RunBerrysynth("train " + Quoted(out) + " -o " + Quoted(scratch / "m.pt") +
+                                              " --epochs 1 --input-size 32 --width 0.05 --threads 1");
+    EXPECT_EQ(train.exit_code, 0) << train.output;
+    EXPECT_NE(train.output.find(note), std::string::npos) << train.output;
+    EXPECT_NE(train.output.find("berrysynth: " + std::to_string(finished) + " frames, "), std::string::npos) << train.output;
+    const CommandResult eval = RunBerrysynth("eval " + Quoted(scratch / "m.pt") + " " + Quoted(out) + " -o " + Quoted(scratch / "eval") + " --threads 1 -q");
+    EXPECT_EQ(eval.exit_code, 0) << eval.output;
+    EXPECT_EQ(eval.output, note + "\n");
+
+    // Reading changed nothing: --resume renders the rest and ends with the same bytes.
+    const CommandResult resumed = RunBerrysynth(RenderArgs(out, kFrames) + " --resume");
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+    EXPECT_EQ(TreeDifference(reference, out), "");
+    const CommandResult done = RunBerrysynth("validate " + Quoted(out));
+    EXPECT_EQ(done.exit_code, 0) << done.output;
+    EXPECT_EQ(done.output.find("unfinished"), std::string::npos) << done.output;
 }
 
 TEST_F(FaultTest, VanishedOutputParentExitsThree) {
