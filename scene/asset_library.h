@@ -51,7 +51,7 @@ struct ProceduralFruit {
     std::shared_ptr<const Asset> peduncle;  // null when the berry has none
 };
 
-// A procedural plant: its leaves (one instance, category leaf) and the space they fill.
+// A procedural plant: its leaves (one instance, category plant) and the space they fill.
 struct PlantAsset {
     std::shared_ptr<const Asset> leaves;
     std::shared_ptr<const OccupancyGrid> occupied;  // plant frame
