@@ -293,12 +293,12 @@ Json CategoriesJson() {
     for (int id = 1; id <= scene::kCategoryCount; ++id) {
         const auto c = static_cast<scene::Category>(id);
         Json j{{"id", id}, {"name", scene::CategoryName(c)}, {"supercategory", scene::CategorySupercategory(c)}};
-        if (c == scene::Category::kFruit) {
-            j["keypoints"] = {"stem", "tip"};
-            j["skeleton"] = {{1, 2}};
-        } else if (c == scene::Category::kPeduncle) {
-            j["keypoints"] = {"calyx", "picking_point", "end"};
-            j["skeleton"] = {{1, 2}, {2, 3}};
+        const std::span<const char* const> names = scene::KeypointNames(c);
+        if (!names.empty()) {
+            j["keypoints"] = Json(std::vector<std::string>(names.begin(), names.end()));
+            Json skeleton = Json::array();  // each keypoint joined to the next
+            for (size_t k = 1; k < names.size(); ++k) skeleton.push_back({k, k + 1});
+            j["skeleton"] = skeleton;
         }
         out.push_back(j);
     }

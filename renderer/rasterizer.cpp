@@ -331,8 +331,8 @@ struct Rasterizer::Impl {
     GlContext& context;
     Gl gl;
     GLuint geometry_program[2] = {};  // plain, BERRYSYNTH_ALPHA
-    // Plain and BERRYSYNTH_ENVIRONMENT: llvmpipe runs both sides of a branch on a uniform, so
-    // the panorama's lookups would cost every frame without one.
+    // Plain and BERRYSYNTH_ENVIRONMENT, so that frames without a panorama do not carry its
+    // lookups behind a uniform branch (whether llvmpipe skips such a branch was not measured).
     GLuint lighting_program[2] = {};
     GLuint empty_vao = 0;  // the lighting pass's triangle has no vertex data
     // The geometry pass draws into the G-buffer texture (kGeometryFragmentShader) and a depth

@@ -17,8 +17,8 @@ struct Silhouette {
     cv::Mat mask;   // CV_8U of bbox's size: 1 where the fruit alone covers the pixel
 };
 
-// The first surface met by the ray from the camera centre towards a keypoint, through the
-// lens model for the keypoint's pixel (DATASET.md's geometric keypoint flags).
+// The first surface met by the ray from the camera centre towards a keypoint (DATASET.md's
+// geometric keypoint flags; Renderer::CastKeypoints says how it is cast).
 struct KeypointHit {
     uint16_t instance_id = 0;  // 0: nothing met, or the keypoint projects outside the image
     double hit_m = 0;          // distance from the camera centre to the surface, along the ray

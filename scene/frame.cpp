@@ -28,6 +28,14 @@ const char* CategorySupercategory(Category c) {
     CheckFailed("a known category", __FILE__, __LINE__);
 }
 
+std::span<const char* const> KeypointNames(Category c) {
+    static constexpr const char* kFruit[] = {"stem", "tip"};
+    static constexpr const char* kPeduncle[] = {"calyx", "picking_point", "end"};
+    if (c == Category::kFruit) return kFruit;
+    if (c == Category::kPeduncle) return kPeduncle;
+    return {};
+}
+
 std::vector<Eigen::Vector3f> ModelKeypoints(const Instance& inst) {
     const Asset& a = *inst.asset;
     if (inst.category == Category::kFruit) {

@@ -52,6 +52,9 @@ struct Instance {
 // and tip, a peduncle's calyx, picking point (picking_offset_m along its centreline) and end;
 // none for a fruit asset without an axis.
 std::vector<Eigen::Vector3f> ModelKeypoints(const Instance& inst);
+// Their names, as annotations.json's categories declare them: {"stem", "tip"} for a fruit,
+// {"calyx", "picking_point", "end"} for a peduncle, none for other categories.
+std::span<const char* const> KeypointNames(Category c);
 
 // Lights a frame can have: the lighting shader's fixed arrays. A spec with more is refused.
 inline constexpr int kMaxLights = 8;

@@ -10,6 +10,7 @@
 #include "exporters/dataset_writer.h"
 #include "exporters/png_encoder.h"
 #include "scene/error.h"
+#include "scene/frame.h"
 
 namespace berrysynth::analysis {
 namespace fs = std::filesystem;
@@ -101,7 +102,7 @@ std::string Tables(const exporters::Dataset& dataset, const DatasetStats& s) {
     h << "</table>\n";
     h << "<h3>Keypoint visibility (fruit)</h3><table>\n"
       << Header({"keypoint", "visible (2)", "hidden (1)", "outside (0)"});
-    const char* names[2] = {"stem", "tip"};
+    const auto names = scene::KeypointNames(scene::Category::kFruit);
     for (int k = 0; k < 2; ++k) {
         h << "<tr>" << Cell(names[k]) << Cell(Int(s.keypoint_visibility[k][2]), true)
           << Cell(Int(s.keypoint_visibility[k][1]), true)

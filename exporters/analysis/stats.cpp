@@ -608,7 +608,7 @@ std::string StatsToJson(const DatasetStats& s) {
         top_assets.push_back({{"asset", assets[i].first}, {"fruit", assets[i].second}});
     }
     Json keypoints = Json::object();
-    const char* names[2] = {"stem", "tip"};
+    const auto names = scene::KeypointNames(scene::Category::kFruit);
     for (int k = 0; k < 2; ++k) {
         keypoints[names[k]] = {{"outside", s.keypoint_visibility[k][0]},
                                {"hidden", s.keypoint_visibility[k][1]},

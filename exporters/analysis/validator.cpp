@@ -240,9 +240,10 @@ private:
         Near(a.id, "|peduncle_axis|", Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Constant(1, Vec(p.peduncle_axis).norm()), kUnitTolerance);
         const double along = (Vec(p.picking_point_cam) - Vec(p.calyx_cam)).norm();
         if (along > p.picking_offset_m + kUnitTolerance) Report(file, a.id, "picking_point_cam", "at most picking_offset_m = " + std::to_string(p.picking_offset_m) + " m from calyx_cam (on the stalk)", std::to_string(along) + " m");
-        const std::pair<const char*, Eigen::Vector3d> points[2] = {{"calyx", Vec(p.calyx_cam)}, {"picking_point", Vec(p.picking_point_cam)}};
-        for (int k = 0; k < 2; ++k) CheckKeypoint(a, points[k].first, a.keypoints[k], points[k].second);
-        for (int k = 0; k < 3; ++k) CheckVisibleOnOwn(a, k == 0 ? "calyx" : k == 1 ? "picking_point" : "end", a.keypoints[k], ids);
+        const auto names = scene::KeypointNames(scene::Category::kPeduncle);
+        CheckKeypoint(a, names[0], a.keypoints[0], Vec(p.calyx_cam));
+        CheckKeypoint(a, names[1], a.keypoints[1], Vec(p.picking_point_cam));
+        for (int k = 0; k < 3; ++k) CheckVisibleOnOwn(a, names[k], a.keypoints[k], ids);
     }
 
     // A keypoint is where its camera-frame point projects; 0 exactly outside the image.
@@ -312,17 +313,16 @@ private:
         Near(a.id, "stem_to_tip_world vs world_from_camera * stem_to_tip", wfc.topLeftCorner<3, 3>() * v, Vec(f.stem_to_tip_world), kUnitTolerance);
         Near(a.id, "azimuth_deg", Eigen::VectorXd::Constant(1, scene::AzimuthDeg(v)), Eigen::VectorXd::Constant(1, f.azimuth_deg), 1e-6);
         Near(a.id, "elevation_deg", Eigen::VectorXd::Constant(1, scene::ElevationDeg(v)), Eigen::VectorXd::Constant(1, f.elevation_deg), 1e-6);
-        CheckVisibleOnOwn(a, "stem", a.keypoints[0], ids);
-        CheckVisibleOnOwn(a, "tip", a.keypoints[1], ids);
-        if (!depth.empty()) {
-            // Flags are geometric (a ray cast the files cannot repeat): the position and whether
-            // the point is inside the image are checked here.
-            CheckKeypoint(a, "stem", a.keypoints[0], stem);
-            CheckKeypoint(a, "tip", a.keypoints[1], tip);
-            // Modelled stereo depth has flying pixels and noise by design: only ideal depth must
-            // lie exactly on the fruit.
-            if (im.depth_model == "ideal" && !im.depth_camera) CheckDepthOnFruit(a, ids, depth);
-        }
+        // Flags are geometric (a ray cast the files cannot repeat): the position, whether the
+        // point is inside the image, and that a visible one lies on its own pixels are checked.
+        const auto names = scene::KeypointNames(scene::Category::kFruit);
+        CheckKeypoint(a, names[0], a.keypoints[0], stem);
+        CheckKeypoint(a, names[1], a.keypoints[1], tip);
+        CheckVisibleOnOwn(a, names[0], a.keypoints[0], ids);
+        CheckVisibleOnOwn(a, names[1], a.keypoints[1], ids);
+        // Modelled stereo depth has flying pixels and noise by design: only ideal depth must lie
+        // exactly on the fruit.
+        if (!depth.empty() && im.depth_model == "ideal" && !im.depth_camera) CheckDepthOnFruit(a, ids, depth);
     }
 
     // Back-projects the fruit's visible depth pixels: each must lie inside its model's box.
