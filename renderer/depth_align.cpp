@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "scene/color.h"
 #include "scene/error.h"
 
 namespace berrysynth::renderer {
@@ -13,18 +14,22 @@ cv::Mat AlignDepthToColor(const cv::Mat& depth_m, const scene::CameraIntrinsics&
     BERRYSYNTH_CHECK(depth_m.type() == CV_32F && depth_m.cols == depth_camera.width &&
                      depth_m.rows == depth_camera.height);
     cv::Mat out = cv::Mat::zeros(color_camera.height, color_camera.width, CV_32F);
+    // The depth stream is a pinhole (rectified): its rays need no undistortion's iterations.
+    const auto ray = [&](double u, double v) {
+        return Eigen::Vector3d((u - depth_camera.cx) / depth_camera.fx, (v - depth_camera.cy) / depth_camera.fy, 1);
+    };
     for (int v = 0; v < depth_m.rows; ++v) {
         const float* row = depth_m.ptr<float>(v);
         for (int u = 0; u < depth_m.cols; ++u) {
             const double z = row[u];
             if (z <= 0) continue;
-            const Eigen::Vector3d centre = color_from_depth * (z * depth_camera.Unproject({double(u), double(v)}));
+            const Eigen::Vector3d centre = color_from_depth * (z * ray(u, v));
             if (centre.z() <= 0) continue;
             double u0 = 1e30, v0 = 1e30, u1 = -1e30, v1 = -1e30;
             bool projects = true;
             for (const double du : {-0.5, 0.5}) {
                 for (const double dv : {-0.5, 0.5}) {
-                    const auto uv = color_camera.Project(color_from_depth * (z * depth_camera.Unproject({u + du, v + dv})));
+                    const auto uv = color_camera.Project(color_from_depth * (z * ray(u + du, v + dv)));
                     if (!uv) {
                         projects = false;
                         continue;
@@ -46,6 +51,45 @@ cv::Mat AlignDepthToColor(const cv::Mat& depth_m, const scene::CameraIntrinsics&
                     if (o[x] == 0 || zc < o[x]) o[x] = zc;
                 }
             }
+        }
+    }
+    return out;
+}
+
+cv::Mat ColorAtDepth(const cv::Mat& depth_m, const scene::CameraIntrinsics& depth_camera,
+                     const cv::Mat& color_bgr, const scene::CameraIntrinsics& color_camera,
+                     const Eigen::Isometry3d& color_from_depth, const Eigen::Vector3f& gain_rgb) {
+    BERRYSYNTH_CHECK(depth_m.type() == CV_32F && depth_m.cols == depth_camera.width &&
+                     depth_m.rows == depth_camera.height);
+    BERRYSYNTH_CHECK(color_bgr.type() == CV_8UC3 && color_bgr.cols == color_camera.width &&
+                     color_bgr.rows == color_camera.height);
+    // Per channel (B, G, R) and code value: the code with the gain divided out in linear light.
+    uint8_t ungain[3][256];
+    for (int c = 0; c < 3; ++c) {
+        const float g = gain_rgb[2 - c];
+        BERRYSYNTH_CHECK(g > 0);
+        for (int v = 0; v < 256; ++v) {
+            const float linear = std::min(1.0f, scene::SrgbToLinear(v / 255.0f) / g);
+            ungain[c][v] = v == 255 ? 255 : static_cast<uint8_t>(std::lround(255 * scene::LinearToSrgb(linear)));
+        }
+    }
+    const Eigen::Matrix3d rotation = color_from_depth.linear();
+    const Eigen::Vector3d translation = color_from_depth.translation();
+    cv::Mat out(depth_m.size(), CV_8UC3, cv::Scalar(128, 128, 128));
+    for (int v = 0; v < depth_m.rows; ++v) {
+        const float* row = depth_m.ptr<float>(v);
+        cv::Vec3b* o = out.ptr<cv::Vec3b>(v);
+        for (int u = 0; u < depth_m.cols; ++u) {
+            const double z = row[u];
+            if (z <= 0) continue;
+            // The depth stream is a pinhole (rectified): its rays need no undistortion.
+            const Eigen::Vector3d ray((u - depth_camera.cx) / depth_camera.fx, (v - depth_camera.cy) / depth_camera.fy, 1);
+            const auto uv = color_camera.Project(rotation * (z * ray) + translation);
+            if (!uv || !color_camera.InImage(*uv)) continue;
+            const int x = std::clamp(static_cast<int>(std::lround(uv->x())), 0, color_camera.width - 1);
+            const int y = std::clamp(static_cast<int>(std::lround(uv->y())), 0, color_camera.height - 1);
+            const cv::Vec3b c = color_bgr.at<cv::Vec3b>(y, x);
+            o[u] = {ungain[0][c[0]], ungain[1][c[1]], ungain[2][c[2]]};
         }
     }
     return out;

@@ -24,10 +24,23 @@ namespace berrysynth::renderer {
 // edge by at most that much (our choice).
 inline constexpr double kAlignMarginPx = 0.25;
 
-// `depth_m`: CV_32F z-depth of the depth stream `depth_camera` (no distortion), 0 = none.
+// `depth_m`: CV_32F z-depth of the depth stream `depth_camera` (a pinhole: its distortion is
+// not read), 0 = none.
 // Returns CV_32F z-depth along the colour camera's axis on `color_camera`'s grid, 0 = none.
 cv::Mat AlignDepthToColor(const cv::Mat& depth_m, const scene::CameraIntrinsics& depth_camera,
                           const scene::CameraIntrinsics& color_camera,
                           const Eigen::Isometry3d& color_from_depth);
+
+// The other way: what the colour camera saw at each depth pixel's surface point, for the stereo
+// model's brightness test. Each depth pixel's point (z-depth `depth_m` on `depth_camera`'s
+// grid) is projected into `color_bgr` (CV_8UC3 on `color_camera`'s grid, distortion included)
+// and takes its nearest pixel, with the linear per-channel `gain_rgb` that the raster applied
+// before values clip divided out (a clipped highlight stays clipped). Pixels without depth or
+// whose point the colour camera does not see are mid grey (neither dark nor saturated).
+// Occlusion is not tested: a point hidden from the colour camera takes its occluder's colour,
+// a few pixels beside foreground edges (the two imagers are 15 mm apart on the D4xx).
+cv::Mat ColorAtDepth(const cv::Mat& depth_m, const scene::CameraIntrinsics& depth_camera,
+                     const cv::Mat& color_bgr, const scene::CameraIntrinsics& color_camera,
+                     const Eigen::Isometry3d& color_from_depth, const Eigen::Vector3f& gain_rgb);
 
 }  // namespace berrysynth::renderer

@@ -112,7 +112,7 @@ Renderer::~Renderer() = default;
 RenderedFrame Renderer::Render(const scene::FrameDescription& frame, RenderedFrame reuse) {
     BERRYSYNTH_CHECK(frame.camera.width > 0 && frame.camera.height > 0);
     RenderedFrame out = HasDistortion(frame.camera) ? RenderThroughLens(frame) : RenderPinhole(frame, std::move(reuse));
-    if (frame.stereo_depth) Timed(out.times.sensor_ms, [&] { out.depth_m = MeasureStereoDepth(frame); });
+    if (frame.stereo_depth) Timed(out.times.sensor_ms, [&] { out.depth_m = MeasureStereoDepth(frame, out.color_bgr); });
     if (frame.color_sensor) {
         Timed(out.times.sensor_ms, [&] { ApplyColorSensor(*frame.color_sensor, frame.camera, frame.seed, out.color_bgr); });
     }
@@ -231,7 +231,12 @@ RenderedFrame Renderer::DrawAndCast(const scene::FrameDescription& frame,
     return out;
 }
 
-cv::Mat Renderer::MeasureStereoDepth(const scene::FrameDescription& frame) {
+void Renderer::CastBeside(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m) {
+    ray_caster_->Begin(frame, instance_ids, depth_m, nullptr);
+    worker_->Beside([&] { ray_caster_->CastRows(); }, [&] { ray_caster_->CastRows(); });
+}
+
+cv::Mat Renderer::MeasureStereoDepth(const scene::FrameDescription& frame, const cv::Mat& color_bgr) {
     const scene::FrameDescription::StereoDepth& s = *frame.stereo_depth;
     BERRYSYNTH_CHECK(!HasDistortion(s.stream));  // rectified, as every D4xx depth stream
     const Eigen::Isometry3d color_from_depth = s.camera.ColorFromDepth();
@@ -239,14 +244,18 @@ cv::Mat Renderer::MeasureStereoDepth(const scene::FrameDescription& frame) {
     depth_frame.camera = s.stream;
     depth_frame.world_from_camera = frame.world_from_camera * color_from_depth;
     depth_frame.stereo_depth.reset();
-    depth_frame.color_sensor.reset();  // the IR imager has its own exposure
-    depth_frame.background_image.reset();  // where nothing is hit there is no depth either
-    // The raster image from the left imager stands in for its IR image (dark and specular
-    // dropout, renderer/stereo_depth.h).
-    const RenderedFrame left = DrawAndCast(depth_frame, nullptr);
-    const cv::Mat measured = SimulateStereoDepth(*ray_caster_, depth_frame, left.depth_m, left.color_bgr,
-                                                 StereoDepthParams::ForFrame(s), frame.seed)
-                                 .depth_m;
+    // The model needs the left imager's depth and a brightness, not a shaded image of its view:
+    // a ray cast, and the colour camera's image looked up at each depth pixel's surface point
+    // (dark and specular dropout, renderer/stereo_depth.h), the exposure divided out (the IR
+    // imager has its own).
+    cv::Mat ids, left_depth_m;
+    CastBeside(depth_frame, ids, left_depth_m);
+    const Eigen::Vector3f gain = frame.color_sensor ? frame.color_sensor->gain_rgb : Eigen::Vector3f::Ones();
+    const cv::Mat seen = ColorAtDepth(left_depth_m, s.stream, color_bgr, frame.camera, color_from_depth, gain);
+    const StereoDepthParams params = StereoDepthParams::ForFrame(s);
+    StereoDepthInput input{left_depth_m, {}, seen};
+    if (params.occlusion) CastBeside(RightImagerFrame(depth_frame, params.baseline_m), ids, input.right_depth_m);
+    const cv::Mat measured = ApplyStereoDepthModel(input, params, frame.seed).depth_m;
     if (s.alignment == scene::DepthAlignment::kDepth) return measured;
     return AlignDepthToColor(measured, s.stream, frame.camera, color_from_depth);
 }

@@ -50,8 +50,12 @@ private:
     // silhouettes) on the cast's thread beside the lighting pass.
     RenderedFrame DrawAndCast(const scene::FrameDescription& frame,
                               const std::function<void(RenderedFrame&)>& labels, RenderedFrame reuse = {});
-    // The depth image of a frame with stereo_depth: on the colour grid, or the depth stream's.
-    cv::Mat MeasureStereoDepth(const scene::FrameDescription& frame);
+    // The instance ids and depth of `frame` alone (no shadow rays), cast on this thread and the
+    // worker.
+    void CastBeside(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m);
+    // The depth image of a frame with stereo_depth, given its colour image (before the colour
+    // sensor's noise): on the colour grid, or the depth stream's.
+    cv::Mat MeasureStereoDepth(const scene::FrameDescription& frame, const cv::Mat& color_bgr);
 
     std::unique_ptr<GlContext> context_;
     std::unique_ptr<Rasterizer> rasterizer_;
