@@ -28,10 +28,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(assimp REQUIRED)
 find_package(embree 3 REQUIRED)
-# Debian ships OpenCVConfig.cmake only in the libopencv-dev metapackage (all modules); the three
-# modules berrysynth uses are found directly instead.
+# Debian ships OpenCVConfig.cmake only in the libopencv-dev metapackage (all modules); the four
+# modules berrysynth uses are found directly instead (calib3d: StereoSGBM, active stereo).
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
-foreach(module core imgproc imgcodecs)
+foreach(module core imgproc imgcodecs calib3d)
     find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
     add_library(opencv_${module} INTERFACE IMPORTED)
     set_target_properties(opencv_${module} PROPERTIES

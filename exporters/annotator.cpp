@@ -140,7 +140,7 @@ FrameRecord Annotate(const scene::FrameDescription& frame, const renderer::Rende
     im.width = frame.camera.width;
     im.height = frame.camera.height;
     im.depth_unit_m = kDepthUnitM;
-    im.depth_model = frame.stereo_depth ? "realsense_stereo" : "ideal";
+    im.depth_model = !frame.stereo_depth ? "ideal" : frame.stereo_depth->active ? "active_stereo" : "realsense_stereo";
     im.frame_index = frame.frame_index;
     im.seed = frame.seed;
     im.draws = frame.draws;

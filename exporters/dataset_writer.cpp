@@ -25,7 +25,7 @@ namespace {
 
 // Everything berrysynth writes at the top of a dataset folder; --force deletes only these.
 const char* const kOwnEntries[] = {"rgb", "depth", "instances", "annotations.json", "scene.yaml",
-                                   ".berrysynth", "bop", "wagner"};
+                                   ".berrysynth", "bop", "wagner", "ir_left", "ir_right"};
 
 std::string ManifestJson(const RunManifest& m) {
     nlohmann::ordered_json j{{"spec_sha256", m.spec_sha256}, {"seed", m.seed},
@@ -101,7 +101,7 @@ DatasetWriter::DatasetWriter(fs::path dir, OutputMode mode, const RunManifest& m
             if (entry.path().extension() == ".tmp") fs::remove(entry.path());
         }
         // A kill mid-write leaves a half-written image or index; its frame is rendered again.
-        for (const char* sub : {"rgb", "depth", "instances"}) {
+        for (const char* sub : {"rgb", "depth", "instances", "ir_left", "ir_right"}) {
             for (const auto& entry : fs::directory_iterator(dir_ / sub, ec)) {
                 if (entry.path().extension() == ".tmp") fs::remove(entry.path(), ec);
             }
@@ -150,9 +150,13 @@ renderer::StageTimes DatasetWriter::WriteFrame(const scene::FrameDescription& fr
     const std::pair<const cv::Mat*, std::string> images[] = {
         {&rendered.color_bgr, record.image.file_name},
         {&depth_units, record.image.depth_file_name},
-        {&rendered.instance_ids, record.image.instances_file_name}};
+        {&rendered.instance_ids, record.image.instances_file_name},
+        {&rendered.ir_left, "ir_left/" + stem + ".png"},
+        {&rendered.ir_right, "ir_right/" + stem + ".png"}};
     for (const auto& [image, name] : images) {
+        if (image->empty()) continue;  // no IR pair (only active stereo has one, on request)
         const fs::path path = dir_ / name;
+        if (name.starts_with("ir_")) fs::create_directories(path.parent_path());
         const std::string bytes = Encode(*image, name.ends_with(".jpg") ? ".jpg" : ".png", jpeg_quality_, path);
         lap(t.encode_ms);
         WriteFileAtomically(path, bytes);

@@ -94,9 +94,24 @@ struct Job {
     const scene::FrameDescription* frame = nullptr;
     cv::Mat* instance_ids = nullptr;
     cv::Mat* depth_m = nullptr;
+    cv::Mat* normals = nullptr;
+    std::vector<Eigen::Matrix3f> camera_from_object;  // per instance, for the normals
     std::vector<ShadowedLight> lights;
     std::atomic<int> next_band{0};  // of kBand rows
 };
+
+// The interpolated vertex normal at lane i's hit, in camera coordinates, facing the ray's origin
+// (leaves are seen from both sides).
+cv::Vec3f ShadingNormal(const Job& job, const RTCRayHit16& rh, int i) {
+    const unsigned inst = rh.hit.instID[0][i];
+    const scene::Mesh& mesh = job.frame->instances[inst].asset->mesh;
+    const Eigen::Vector3i& t = mesh.triangles[rh.hit.primID[i]];
+    const float u = rh.hit.u[i], v = rh.hit.v[i];
+    Eigen::Vector3f n = job.camera_from_object[inst] * ((1 - u - v) * mesh.normals[t[0]] + u * mesh.normals[t[1]] + v * mesh.normals[t[2]]);
+    if (n.dot(Eigen::Vector3f(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i])) > 0) n = -n;
+    n.normalize();
+    return {n.x(), n.y(), n.z()};
+}
 
 }  // namespace
 
@@ -170,7 +185,8 @@ RayCaster::~RayCaster() {
 
 void RayCaster::Prepare(const scene::Asset& asset) { impl_->AssetScene(asset); }
 
-void RayCaster::Begin(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m, std::vector<cv::Mat>* lit) {
+void RayCaster::Begin(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m, std::vector<cv::Mat>* lit,
+                      cv::Mat* normals) {
     Impl& r = *impl_;
     r.blas.EndFrame();  // releases the BVHs that the previous frame did not use
     if (r.top) rtcReleaseScene(r.top);
@@ -198,6 +214,14 @@ void RayCaster::Begin(const scene::FrameDescription& frame, cv::Mat& instance_id
     job.frame = &frame;
     job.instance_ids = &instance_ids;
     job.depth_m = &depth_m;
+    job.normals = normals;
+    job.camera_from_object.clear();
+    if (normals) {
+        normals->create(k.height, k.width, CV_32FC3);
+        for (const scene::Instance& inst : frame.instances) {
+            job.camera_from_object.push_back((camera_from_world.linear() * inst.world_from_object.linear()).cast<float>());
+        }
+    }
     job.lights.clear();
     if (lit) {
         // The lights the lighting pass shades.
@@ -249,6 +273,7 @@ void RayCaster::CastRows() {
                     const int x = tx + i % kTileW, y = ty + i / kTileW;
                     job.instance_ids->at<uint16_t>(y, x) = hit[i] ? job.frame->instances[rh.hit.instID[0][i]].instance_id : 0;
                     job.depth_m->at<float>(y, x) = hit[i] ? rh.ray.tfar[i] : 0.0f;
+                    if (job.normals) job.normals->at<cv::Vec3f>(y, x) = hit[i] ? ShadingNormal(job, rh, i) : cv::Vec3f(0, 0, 0);
                 }
                 for (const ShadowedLight& light : job.lights) {
                     if (any_hit) {

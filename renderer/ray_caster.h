@@ -28,8 +28,11 @@ public:
     // `shadows`, in order: 255 where the light reaches the surface seen through the pixel or
     // nothing is seen, 0 where a fruit, stalk or leaf shadows it); then any number of threads
     // call CastRows at once, each casting rows until none is left. The images are complete when
-    // every CastRows call has returned.
-    void Begin(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m, std::vector<cv::Mat>* lit);
+    // every CastRows call has returned. With `normals`, also CV_32FC3 unit shading normals in
+    // camera coordinates (the mesh's vertex normals interpolated, turned to face the camera;
+    // zero where nothing is hit).
+    void Begin(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m, std::vector<cv::Mat>* lit,
+               cv::Mat* normals = nullptr);
     void CastRows();
     // Builds the asset's BVH now rather than at the first frame that casts it.
     void Prepare(const scene::Asset& asset);

@@ -32,8 +32,9 @@ struct StageTimes {
     double raster_ms = 0;       // OSMesa colour and depth, mesh uploads included
     double ray_cast_ms = 0;     // primary rays: instance ids and depth
     double silhouettes_ms = 0;  // unoccluded silhouettes of fruit and peduncles, keypoint rays
-    double sensor_ms = 0;       // lens distortion resampling; the stereo depth model with its
-                                // depth-imager render and the alignment to the colour grid;
+    double sensor_ms = 0;       // lens distortion resampling; the stereo depth models with their
+                                // imagers' ray casts (active stereo: the IR pair and the
+                                // matching) and the alignment to the colour grid;
                                 // the colour sensor's vignetting and noise
     double annotate_ms = 0;     // masks, RLE, labels
     double encode_ms = 0;       // PNG / JPEG encoding
@@ -49,6 +50,8 @@ struct RenderedFrame {
                             // frame asks for depth_alignment: depth)
     cv::Mat instance_ids;   // CV_16U, from the ray cast; 0 = nothing
     cv::Mat raster_depth_m; // CV_32F, z from the raster pass (the RGB's own depth); 0 = nothing
+    cv::Mat ir_left, ir_right;  // CV_8U, active stereo's IR pair on the depth stream's grid
+                                // (renderer/active_stereo.h); empty for the other models
     // One per annotated instance (scene::Annotated: fruit and peduncles), in instance order; the
     // hits in scene::ModelKeypoints' order.
     std::vector<Silhouette> silhouettes;

@@ -1,5 +1,6 @@
 #include "renderer/renderer.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -7,6 +8,7 @@
 #include <mutex>
 #include <thread>
 
+#include "renderer/active_stereo.h"
 #include "renderer/color_sensor.h"
 #include "renderer/depth_align.h"
 #include "renderer/distortion.h"
@@ -112,7 +114,7 @@ Renderer::~Renderer() = default;
 RenderedFrame Renderer::Render(const scene::FrameDescription& frame, RenderedFrame reuse) {
     BERRYSYNTH_CHECK(frame.camera.width > 0 && frame.camera.height > 0);
     RenderedFrame out = HasDistortion(frame.camera) ? RenderThroughLens(frame) : RenderPinhole(frame, std::move(reuse));
-    if (frame.stereo_depth) Timed(out.times.sensor_ms, [&] { out.depth_m = MeasureStereoDepth(frame, out.color_bgr); });
+    if (frame.stereo_depth) Timed(out.times.sensor_ms, [&] { out.depth_m = MeasureStereoDepth(frame, out); });
     if (frame.color_sensor) {
         Timed(out.times.sensor_ms, [&] { ApplyColorSensor(*frame.color_sensor, frame.camera, frame.seed, out.color_bgr); });
     }
@@ -236,7 +238,7 @@ void Renderer::CastBeside(const scene::FrameDescription& frame, cv::Mat& instanc
     worker_->Beside([&] { ray_caster_->CastRows(); }, [&] { ray_caster_->CastRows(); });
 }
 
-cv::Mat Renderer::MeasureStereoDepth(const scene::FrameDescription& frame, const cv::Mat& color_bgr) {
+cv::Mat Renderer::MeasureStereoDepth(const scene::FrameDescription& frame, RenderedFrame& out) {
     const scene::FrameDescription::StereoDepth& s = *frame.stereo_depth;
     BERRYSYNTH_CHECK(!HasDistortion(s.stream));  // rectified, as every D4xx depth stream
     const Eigen::Isometry3d color_from_depth = s.camera.ColorFromDepth();
@@ -244,6 +246,11 @@ cv::Mat Renderer::MeasureStereoDepth(const scene::FrameDescription& frame, const
     depth_frame.camera = s.stream;
     depth_frame.world_from_camera = frame.world_from_camera * color_from_depth;
     depth_frame.stereo_depth.reset();
+    if (s.active) {
+        const cv::Mat measured = MeasureActiveStereo(depth_frame, s, frame.seed, out);
+        if (s.alignment == scene::DepthAlignment::kDepth) return measured;
+        return AlignDepthToColor(measured, s.stream, frame.camera, color_from_depth);
+    }
     // The model needs the left imager's depth and a brightness, not a shaded image of its view:
     // a ray cast, and the colour camera's image looked up at each depth pixel's surface point
     // (dark and specular dropout, renderer/stereo_depth.h), the exposure divided out (the IR
@@ -251,13 +258,59 @@ cv::Mat Renderer::MeasureStereoDepth(const scene::FrameDescription& frame, const
     cv::Mat ids, left_depth_m;
     CastBeside(depth_frame, ids, left_depth_m);
     const Eigen::Vector3f gain = frame.color_sensor ? frame.color_sensor->gain_rgb : Eigen::Vector3f::Ones();
-    const cv::Mat seen = ColorAtDepth(left_depth_m, s.stream, color_bgr, frame.camera, color_from_depth, gain);
+    const cv::Mat seen = ColorAtDepth(left_depth_m, s.stream, out.color_bgr, frame.camera, color_from_depth, gain);
     const StereoDepthParams params = StereoDepthParams::ForFrame(s);
     StereoDepthInput input{left_depth_m, {}, seen};
     if (params.occlusion) CastBeside(RightImagerFrame(depth_frame, params.baseline_m), ids, input.right_depth_m);
     const cv::Mat measured = ApplyStereoDepthModel(input, params, frame.seed).depth_m;
     if (s.alignment == scene::DepthAlignment::kDepth) return measured;
     return AlignDepthToColor(measured, s.stream, frame.camera, color_from_depth);
+}
+
+cv::Mat Renderer::MeasureActiveStereo(const scene::FrameDescription& depth_frame,
+                                      const scene::FrameDescription::StereoDepth& s, uint64_t seed, RenderedFrame& out) {
+    const scene::StereoModel& m = s.model;
+    const int64_t pattern_seed = static_cast<int64_t>(std::floor(m.pattern_seed));
+    if (!pattern_ || pattern_->seed != pattern_seed || pattern_->hfov_deg != s.camera.projector_hfov_deg ||
+        pattern_->vfov_deg != s.camera.projector_vfov_deg || pattern_->dots != s.camera.projector_dots) {
+        pattern_ = std::make_unique<DotPattern>(MakeDotPattern(s.camera, pattern_seed));
+    }
+    constexpr double kDegree = 3.14159265358979323846 / 180;
+    Eigen::Isometry3d depth_from_emitter = Eigen::Isometry3d::Identity();
+    depth_from_emitter.linear() = (Eigen::AngleAxisd(m.emitter_tilt_y_deg * kDegree, Eigen::Vector3d::UnitY()) *
+                                   Eigen::AngleAxisd(m.emitter_tilt_x_deg * kDegree, Eigen::Vector3d::UnitX()))
+                                      .toRotationMatrix();
+    depth_from_emitter.translation() = s.camera.projector_in_depth_m + Eigen::Vector3d(m.emitter_offset_x_m, m.emitter_offset_y_m, 0);
+    // The two imagers' frames, the emitter lighting each as a point light with shadow rays.
+    const Eigen::Isometry3d depth_from_right = s.camera.DepthFromRightImager();
+    scene::Light emitter_light;
+    emitter_light.directional = false;
+    emitter_light.position_world = depth_frame.world_from_camera * depth_from_emitter.translation();
+    std::array<scene::FrameDescription, 2> imager = {depth_frame, depth_frame};
+    imager[1].world_from_camera = depth_frame.world_from_camera * depth_from_right;
+    std::array<Emitter, 2> emitter;
+    std::array<IrSurface, 2> view;
+    for (int i = 0; i < 2; ++i) {
+        imager[i].lights.insert(imager[i].lights.begin(), emitter_light);
+        const Eigen::Isometry3d imager_from_emitter = (i == 0 ? Eigen::Isometry3d::Identity() : depth_from_right.inverse()) * depth_from_emitter;
+        emitter[i] = {imager_from_emitter.translation(), imager_from_emitter.linear(), m.emitter_power};
+        ray_caster_->Begin(imager[i], view[i].instance_ids, view[i].depth_m, &view[i].lit, &view[i].normals);
+        worker_->Beside([&] { ray_caster_->CastRows(); }, [&] { ray_caster_->CastRows(); });
+    }
+    std::vector<double> reflectance;
+    for (const scene::Instance& inst : depth_frame.instances) reflectance.push_back(IrReflectance(inst));
+    std::array<cv::Mat, 2> radiance;
+    const auto shade = [&](int i) { radiance[i] = ShadeIr(view[i], imager[i], emitter[i], *pattern_, reflectance); };
+    worker_->Beside([&] { shade(1); }, [&] { shade(0); });
+    const double gain = IrExposureGain(radiance[0], m);
+    std::array<cv::Mat, 2> ir;
+    const auto expose = [&](int i) { ir[i] = ExposeIr(radiance[i], gain, m, seed, i); };
+    worker_->Beside([&] { expose(1); }, [&] { expose(0); });
+    if (s.ir_images) {
+        out.ir_left = ir[0];
+        out.ir_right = ir[1];
+    }
+    return MatchIrPair({ir[0], ir[1]}, StereoDepthParams::ForFrame(s)).depth_m;
 }
 
 }  // namespace berrysynth::renderer

@@ -21,6 +21,7 @@ class GlContext;
 class Rasterizer;
 class RayCaster;
 class DistortionResampler;
+struct DotPattern;
 class Worker;
 
 class Renderer {
@@ -53,9 +54,13 @@ private:
     // The instance ids and depth of `frame` alone (no shadow rays), cast on this thread and the
     // worker.
     void CastBeside(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m);
-    // The depth image of a frame with stereo_depth, given its colour image (before the colour
-    // sensor's noise): on the colour grid, or the depth stream's.
-    cv::Mat MeasureStereoDepth(const scene::FrameDescription& frame, const cv::Mat& color_bgr);
+    // The depth image of a frame with stereo_depth, given its render so far (its colour image
+    // before the colour sensor's noise; the IR pair lands there): on the colour grid, or the
+    // depth stream's.
+    cv::Mat MeasureStereoDepth(const scene::FrameDescription& frame, RenderedFrame& out);
+    // Active stereo (renderer/active_stereo.h) from the depth imager's frame: depth on its grid.
+    cv::Mat MeasureActiveStereo(const scene::FrameDescription& depth_frame,
+                                const scene::FrameDescription::StereoDepth& stereo, uint64_t seed, RenderedFrame& out);
 
     std::unique_ptr<GlContext> context_;
     std::unique_ptr<Rasterizer> rasterizer_;
@@ -67,6 +72,7 @@ private:
     // The last distorted camera's resampling maps (far dearer to build than to apply; a run has
     // one camera per thread, and one Renderer per thread).
     std::unique_ptr<DistortionResampler> lens_;
+    std::unique_ptr<DotPattern> pattern_;  // the last active-stereo frame's projector pattern
 };
 
 }  // namespace berrysynth::renderer

@@ -75,6 +75,10 @@ enum class DepthInvalid : uint8_t {
     kSpecular,
     kTooNear,  // nearer than Min-Z (disparity beyond the search range)
     kTooFar,   // beyond max_range_m, or disparity below the shift
+    // Active stereo's matcher (renderer/active_stereo.h):
+    kNoMatch,  // no unique match (second peak) or the left-right check failed
+    kTexture,  // too little texture in the window
+    kScore,    // the match's window differs too much
 };
 
 struct StereoDepthResult {

@@ -35,6 +35,17 @@ namespace {
 //   D415/D435: 1920x1080 (OV2740), VFOV 42.5° (the commonly quoted 69.4° x 42.5°),
 //   D455: 1280x800 (OV9782, assumed [D]), HFOV 90° (the datasheet's 90° x 65° x 98° disagree
 //         with each other for square pixels; the horizontal one is the sensor's full width).
+// Projector (active stereo):
+//   D435: "an AMS Princeton Optronics projector with a wider emission angle but fewer spots
+//         (~5000)" [P Intel white paper "Projectors for D400 Series Depth Cameras",
+//         dev.intelrealsense.com/docs/projectors]; field of projection 86°±3° x 57°±3°
+//         (D 94°) [S FRAMOS D435e manual V1.0 §3.3, its "Wide" projector, 360 mW average].
+//   D415: two AMS Heptagon projectors [P same white paper]; their field and dot count were not
+//         found: UNVERIFIED, taken as one projector covering the D415 depth field (65° x 40°)
+//         with 5000 dots.
+//   D455: UNVERIFIED, taken as the D435's projector.
+//   Position: between the two imagers on every model (the white paper's figure 1); the exact
+//   offset was not found: UNVERIFIED, taken as the midpoint of the baseline.
 struct CameraFacts {
     const char* name;
     double baseline_m;         // [P] realsense-ros urdf xacros *_depth_to_infra2_offset
@@ -45,6 +56,7 @@ struct CameraFacts {
     int color_calib_width;
     int color_calib_height;
     double color_calib_f_px;
+    double projector_hfov_deg, projector_vfov_deg;  // see "Projector" above
 };
 
 double FocalForFov(double pixels, double fov_deg) {
@@ -53,10 +65,10 @@ double FocalForFov(double pixels, double fov_deg) {
 
 const std::array<CameraFacts, 3>& Cameras() {
     static const std::array<CameraFacts, 3> cameras = {{
-        {"d415", 0.055, -0.015, 10.0, 40.0, 2.0 / 3.0, 1920, 1080, FocalForFov(1080, 42.5)},
-        {"d435", 0.050, -0.015, 10.0, 58.0, 0.6, 1920, 1080, FocalForFov(1080, 42.5)},
+        {"d415", 0.055, -0.015, 10.0, 40.0, 2.0 / 3.0, 1920, 1080, FocalForFov(1080, 42.5), 65, 40},
+        {"d435", 0.050, -0.015, 10.0, 58.0, 0.6, 1920, 1080, FocalForFov(1080, 42.5), 86, 57},
         // §1.3: "~6 m recommended" for the D455's depth.
-        {"d455", 0.095, 0.059, 6.0, 58.0, 0.6, 1280, 800, FocalForFov(1280, 90.0)},
+        {"d455", 0.095, 0.059, 6.0, 58.0, 0.6, 1280, 800, FocalForFov(1280, 90.0), 86, 57},
     }};
     return cameras;
 }
@@ -123,6 +135,10 @@ RealSenseCamera MakeCamera(const CameraFacts& c) {
     cam.baseline_m = c.baseline_m;
     cam.color_in_depth_m = Eigen::Vector3d(c.color_x_m, 0, 0);
     cam.max_range_m = c.max_range_m;
+    cam.projector_hfov_deg = c.projector_hfov_deg;
+    cam.projector_vfov_deg = c.projector_vfov_deg;
+    cam.projector_dots = 5000;
+    cam.projector_in_depth_m = Eigen::Vector3d(c.baseline_m / 2, 0, 0);
     return cam;
 }
 

@@ -32,6 +32,12 @@ struct RealSenseCamera {
     // identity. D415/D435: x = -0.015 (colour left of the depth origin), D455: x = +0.059.
     Eigen::Vector3d color_in_depth_m = Eigen::Vector3d::Zero();
     int disparity_search_px = 126;  // the D4 ASIC's fixed search range: Min-Z = f·B / 126
+    // The IR pattern projector (active stereo, renderer/active_stereo.h): its field of
+    // projection, the number of dots in it, and its optical centre in the depth frame (it
+    // projects along the depth frame's +z). Sources in camera_presets.cpp.
+    double projector_hfov_deg = 86, projector_vfov_deg = 57;
+    int projector_dots = 5000;
+    Eigen::Vector3d projector_in_depth_m = Eigen::Vector3d(0.025, 0, 0);
     double max_range_m = 10.0;
     double depth_unit_m = 0.001;  // metres per Z16 unit (librealsense default depth units)
 

@@ -114,12 +114,36 @@ struct StereoModel {
     double specular_luma = 250;  // at or above: saturated highlight
     double specular_dropout_probability = 0.5;
     double specular_subpixel_factor = 3.0;
+
+    // Active stereo only (renderer/active_stereo.h says what each does and where its default
+    // comes from). The projector: its power (1: a dot's peak irradiance at 1 m equals that of
+    // a light of intensity 1), its displacement from the camera's nominal emitter position
+    // (m, depth frame) and tilt about the x and y axes, and which pseudo-random pattern.
+    double emitter_power = 1.0;
+    double emitter_offset_x_m = 0, emitter_offset_y_m = 0;
+    double emitter_tilt_x_deg = 0, emitter_tilt_y_deg = 0;
+    double pattern_seed = 0;  // floored to an integer
+    // The IR imagers: exposure times the auto exposure's, full well and read noise (electrons).
+    double ir_exposure = 1.0;
+    double ir_full_well_e = 9000;
+    double ir_read_noise_e = 4;
+    // The matcher (OpenCV StereoSGBM) and the D4 post-processing controls, named as
+    // librealsense's advanced mode names them (STDepthControlGroup) in units of our own.
+    double block_size_px = 9;            // the matching window's side, odd
+    double second_peak_threshold = 10;   // %: the best cost must beat any other by this much
+    double texture_difference_threshold = 6;  // DN
+    double texture_count_threshold = 2;       // pixels of the window
+    double score_threshold = 24;         // DN: the window's largest mean absolute difference
+    double lr_agree_threshold = 1;       // px: left-right check
 };
 
-// The number keys of sensor.stereo, each with the field it sets, in the key table's order.
+// The number keys of sensor.stereo, each with the field it sets and the depth models that read
+// it, in the key table's order.
+enum StereoModels : unsigned { kAnalyticStereo = 1, kActiveStereo = 2, kBothStereo = 3 };
 struct StereoSetting {
     const char* key;
     double StereoModel::*field;
+    unsigned models;  // StereoModels
 };
 std::span<const StereoSetting> StereoSettings();
 
@@ -160,10 +184,14 @@ struct FrameDescription {
     // Set when the depth goes through the RealSense stereo model (sensor.depth_noise): the depth
     // is then measured from the depth imager's pose, world_from_camera * ColorFromDepth().
     struct StereoDepth {
-        RealSenseCamera camera;     // baseline, colour-depth offset
+        RealSenseCamera camera;     // baseline, colour-depth offset, projector
         CameraIntrinsics stream;    // the depth stream's intrinsics (rectified, no distortion)
         DepthAlignment alignment = DepthAlignment::kAlignedToColor;
         StereoModel model;  // as drawn for this frame
+        // The IR pair rendered and matched (renderer/active_stereo.h), else the analytic model
+        // (renderer/stereo_depth.h).
+        bool active = false;
+        bool ir_images = false;  // active: keep the IR pair for the dataset (output.ir_images)
     };
     std::optional<StereoDepth> stereo_depth;
     // Every per-frame value drawn from a distribution, by its override path as sweeps name it

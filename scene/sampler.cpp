@@ -295,21 +295,24 @@ std::optional<FrameDescription::StereoDepth> SampleStereoDepth(
     const SceneSpec& spec, const std::optional<RealSensePreset>& unit, FrameDescription& f) {
     Rng depth_rng(SplitMix64(f.seed ^ kDepthSalt));
     FrameDraw draw{depth_rng, f.draws};
-    if (draw(spec.sensor.depth_model, "sensor.depth_noise") != kRealSenseDepthModel) {
-        return std::nullopt;
-    }
+    const double model = draw(spec.sensor.depth_model, "sensor.depth_noise");
+    if (model != kRealSenseDepthModel && model != kActiveStereoDepthModel) return std::nullopt;
     const RealSensePreset& preset = *unit;
+    const bool active = model == kActiveStereoDepthModel;
     FrameDescription::StereoDepth s{preset.camera, preset.depth, spec.sensor.depth_alignment, {}};
+    s.active = active;
     s.model.max_range_m = preset.camera.max_range_m;
     const StereoSpec& stereo = spec.sensor.stereo;
     for (size_t i = 0; i < stereo.settings.size(); ++i) {
         const StereoSetting& setting = StereoSettings()[i];
+        if (!(setting.models & (active ? kActiveStereo : kAnalyticStereo))) continue;
         if (const auto& value = stereo.settings[i]) {
             s.model.*setting.field = draw(*value, std::string("sensor.stereo.") + setting.key);
         }
     }
     s.model.invalid_band = stereo.invalid_band;
     s.model.occlusion = stereo.occlusion;
+    s.ir_images = active && spec.output.ir_images;
     return s;
 }
 
@@ -738,21 +741,36 @@ void MeetOcclusionTargets(FruitPlacer& placer, const std::vector<PlacedPlant>& p
 
 std::span<const StereoSetting> StereoSettings() {
     static constexpr StereoSetting kSettings[] = {
-        {"subpixel_px", &StereoModel::subpixel_px},
-        {"disparity_step_px", &StereoModel::disparity_step_px},
-        {"disparity_shift_px", &StereoModel::disparity_shift_px},
-        {"max_range_m", &StereoModel::max_range_m},
-        {"lr_tolerance_px", &StereoModel::lr_tolerance_px},
-        {"edge_threshold_px", &StereoModel::edge_threshold_px},
-        {"edge_dropout_probability", &StereoModel::edge_dropout_probability},
-        {"flying_pixel_probability", &StereoModel::flying_pixel_probability},
-        {"speckle_dropout_probability", &StereoModel::speckle_dropout_probability},
-        {"dark_luma", &StereoModel::dark_luma},
-        {"dark_dropout_probability", &StereoModel::dark_dropout_probability},
-        {"dark_subpixel_factor", &StereoModel::dark_subpixel_factor},
-        {"specular_luma", &StereoModel::specular_luma},
-        {"specular_dropout_probability", &StereoModel::specular_dropout_probability},
-        {"specular_subpixel_factor", &StereoModel::specular_subpixel_factor},
+        {"subpixel_px", &StereoModel::subpixel_px, kAnalyticStereo},
+        {"disparity_step_px", &StereoModel::disparity_step_px, kAnalyticStereo},
+        {"disparity_shift_px", &StereoModel::disparity_shift_px, kBothStereo},
+        {"max_range_m", &StereoModel::max_range_m, kBothStereo},
+        {"lr_tolerance_px", &StereoModel::lr_tolerance_px, kAnalyticStereo},
+        {"edge_threshold_px", &StereoModel::edge_threshold_px, kAnalyticStereo},
+        {"edge_dropout_probability", &StereoModel::edge_dropout_probability, kAnalyticStereo},
+        {"flying_pixel_probability", &StereoModel::flying_pixel_probability, kAnalyticStereo},
+        {"speckle_dropout_probability", &StereoModel::speckle_dropout_probability, kAnalyticStereo},
+        {"dark_luma", &StereoModel::dark_luma, kAnalyticStereo},
+        {"dark_dropout_probability", &StereoModel::dark_dropout_probability, kAnalyticStereo},
+        {"dark_subpixel_factor", &StereoModel::dark_subpixel_factor, kAnalyticStereo},
+        {"specular_luma", &StereoModel::specular_luma, kAnalyticStereo},
+        {"specular_dropout_probability", &StereoModel::specular_dropout_probability, kAnalyticStereo},
+        {"specular_subpixel_factor", &StereoModel::specular_subpixel_factor, kAnalyticStereo},
+        {"emitter_power", &StereoModel::emitter_power, kActiveStereo},
+        {"emitter_offset_x_m", &StereoModel::emitter_offset_x_m, kActiveStereo},
+        {"emitter_offset_y_m", &StereoModel::emitter_offset_y_m, kActiveStereo},
+        {"emitter_tilt_x_deg", &StereoModel::emitter_tilt_x_deg, kActiveStereo},
+        {"emitter_tilt_y_deg", &StereoModel::emitter_tilt_y_deg, kActiveStereo},
+        {"pattern_seed", &StereoModel::pattern_seed, kActiveStereo},
+        {"ir_exposure", &StereoModel::ir_exposure, kActiveStereo},
+        {"ir_full_well_e", &StereoModel::ir_full_well_e, kActiveStereo},
+        {"ir_read_noise_e", &StereoModel::ir_read_noise_e, kActiveStereo},
+        {"block_size_px", &StereoModel::block_size_px, kActiveStereo},
+        {"second_peak_threshold", &StereoModel::second_peak_threshold, kActiveStereo},
+        {"texture_difference_threshold", &StereoModel::texture_difference_threshold, kActiveStereo},
+        {"texture_count_threshold", &StereoModel::texture_count_threshold, kActiveStereo},
+        {"score_threshold", &StereoModel::score_threshold, kActiveStereo},
+        {"lr_agree_threshold", &StereoModel::lr_agree_threshold, kActiveStereo},
     };
     return kSettings;
 }

@@ -274,8 +274,9 @@ struct ColorSensorSpec {
 };
 
 // sensor.depth_noise's models, by the number that a frame draws (images[].draws records it).
-inline constexpr const char* kDepthModelNames[] = {"none", "realsense"};
+inline constexpr const char* kDepthModelNames[] = {"none", "realsense", "active_stereo"};
 inline constexpr double kRealSenseDepthModel = 1;
+inline constexpr double kActiveStereoDepthModel = 2;
 
 // sensor.stereo: the stereo model's settings (scene::StereoModel in frame.h).
 struct StereoSpec {
@@ -285,12 +286,13 @@ struct StereoSpec {
 };
 
 struct SensorSpec {
-    // `realsense`: the stereo depth model of renderer/stereo_depth.h (needs camera.preset);
-    // `none`: ideal depth, as the paper rendered it. A choice draws one per frame.
+    // `realsense`: the analytic stereo model of renderer/stereo_depth.h; `active_stereo`: the IR
+    // pair rendered and matched (renderer/active_stereo.h); both need camera.preset. `none`:
+    // ideal depth, as the paper rendered it. A choice draws one per frame.
     Scalar depth_model;  // an index into kDepthModelNames
-    bool realsense_depth{};  // some frame may draw realsense
+    bool stereo_depth{};  // some frame may draw realsense or active_stereo
     StereoSpec stereo;
-    // Where the depth image's pixels lie (only `realsense` has a choice: ideal depth is always
+    // Where the depth image's pixels lie (only the stereo models have a choice: ideal depth is always
     // rendered on the colour grid).
     DepthAlignment depth_alignment{};
     std::optional<ColorSensorSpec> color;  // absent: the shaded colour as it is
@@ -300,6 +302,8 @@ struct SensorSpec {
 struct OutputSpec {
     std::string image_format;  // png | jpg
     int jpeg_quality{};
+    bool ir_images{};  // active stereo's IR pair written to ir_left/ and ir_right/
+    FileLoc ir_images_loc;
 };
 
 struct SceneSpec {

@@ -45,7 +45,7 @@ SensorSpec ReadSensor(const SpecReader& r, const YAML::Node& node) {
     if (const YAML::Node color = m.Given("color")) s.color = ReadColorSensor(r, color);
     s.loc = m.Loc();
     s.depth_model = m.NameIndex("depth_noise", kDepthModelNames);
-    s.realsense_depth = s.depth_model.Highest() == kRealSenseDepthModel;
+    s.stereo_depth = s.depth_model.Highest() >= kRealSenseDepthModel;
     s.stereo = ReadStereo(r, m.Given("stereo"));
     const std::string alignment = m.String("depth_alignment");
     if (alignment != "aligned_to_color" && alignment != "depth") {
@@ -66,6 +66,8 @@ OutputSpec ReadOutput(const SpecReader& r, const YAML::Node& node) {
         r.Fail(m.Given("image_format"), "output.image_format must be png or jpg");
     }
     o.jpeg_quality = static_cast<int>(m.Integer("jpeg_quality"));
+    o.ir_images = m.Bool("ir_images");
+    if (const YAML::Node given = m.Given("ir_images")) o.ir_images_loc = r.Loc(given);
     return o;
 }
 

@@ -119,6 +119,21 @@ constexpr Key kSpecKeys[] = {
     {"sensor.stereo", "specular_luma", kScalar, {0, 255}, "250"},
     {"sensor.stereo", "specular_dropout_probability", kScalar, kFraction, "0.5"},
     {"sensor.stereo", "specular_subpixel_factor", kScalar, {0, 100}, "3"},
+    {"sensor.stereo", "emitter_power", kScalar, {0, 100}, "1"},
+    {"sensor.stereo", "emitter_offset_x_m", kScalar, {-0.1, 0.1}, "0"},
+    {"sensor.stereo", "emitter_offset_y_m", kScalar, {-0.1, 0.1}, "0"},
+    {"sensor.stereo", "emitter_tilt_x_deg", kScalar, {-10, 10}, "0"},
+    {"sensor.stereo", "emitter_tilt_y_deg", kScalar, {-10, 10}, "0"},
+    {"sensor.stereo", "pattern_seed", kScalar, {0, 1e9}, "0"},
+    {"sensor.stereo", "ir_exposure", kScalar, {0.01, 100}, "1"},
+    {"sensor.stereo", "ir_full_well_e", kScalar, {0, 1e7}, "9000"},
+    {"sensor.stereo", "ir_read_noise_e", kScalar, {0, 1e4}, "4"},
+    {"sensor.stereo", "block_size_px", kScalar, {1, 21}, "9"},
+    {"sensor.stereo", "second_peak_threshold", kScalar, {0, 99}, "10"},
+    {"sensor.stereo", "texture_difference_threshold", kScalar, {0, 255}, "6"},
+    {"sensor.stereo", "texture_count_threshold", kScalar, {0, 441}, "2"},
+    {"sensor.stereo", "score_threshold", kScalar, {0, 255}, "24"},
+    {"sensor.stereo", "lr_agree_threshold", kScalar, {1, 128}, "1"},
     {"sensor.stereo", "invalid_band", kBool, {}, "true"},
     {"sensor.stereo", "occlusion", kBool, {}, "true"},
     {"sensor.color", "exposure_ev", kScalar, {-10, 10}, "0"},
@@ -230,6 +245,7 @@ constexpr Key kSpecKeys[] = {
 
     {"output", "image_format", kName, {}, "png"},
     {"output", "jpeg_quality", kInteger, {1, 100}, "95"},
+    {"output", "ir_images", kBool, {}, "false"},
 };
 
 // A normal's min and max, and a choice's values, lie in the range of the key that they stand at.

@@ -106,17 +106,23 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
                     "add a foliage group with count >= 1");
         }
     }
-    if (spec.sensor.realsense_depth && !spec.camera.realsense) {
+    if (spec.sensor.stereo_depth && !spec.camera.realsense) {
         ThrowAt(spec.sensor.loc,
-                "sensor.depth_noise: realsense needs camera.preset (the stereo "
-                "baseline comes from the camera model)");
+                std::string("sensor.depth_noise: ") +
+                    kDepthModelNames[static_cast<int>(spec.sensor.depth_model.Highest())] +
+                    " needs camera.preset (the stereo baseline comes from the camera model)");
     }
-    if (spec.sensor.depth_alignment == DepthAlignment::kDepth && !spec.sensor.realsense_depth) {
+    if (spec.sensor.depth_alignment == DepthAlignment::kDepth && !spec.sensor.stereo_depth) {
         ThrowAt(spec.sensor.alignment_loc,
                 "sensor.depth_alignment: depth needs sensor.depth_noise: realsense (ideal depth "
                 "has no depth imager of its own: it is rendered on the colour grid)");
     }
     if (own("output")) spec.output = ReadOutput(r, top.Given("output"));
+    if (spec.output.ir_images && spec.sensor.depth_model.Lowest() != kActiveStereoDepthModel) {
+        ThrowAt(spec.output.ir_images_loc,
+                "output.ir_images needs sensor.depth_noise: active_stereo in every frame (only "
+                "active stereo renders the IR pair, and ir_left/ holds one image per frame)");
+    }
     spec.source_yaml = resolved.c_str();
     return spec;
 }

@@ -48,14 +48,25 @@ TEST(SamplerDepthTest, LeftOutStereoKeysKeepTheModelsDefaults) {
     EXPECT_TRUE(f.draws.empty()) << "constants draw nothing";
 }
 
-// 0.125 lies in every key's range and is no key's default.
-TEST(SamplerDepthTest, EveryStereoKeyReachesTheModel) {
+// Each key reaches the model that reads it, and only that one: 0.125 (3 for the two keys whose
+// range starts at 1) lies in every key's range and is no key's default.
+TEST(SamplerDepthTest, EveryStereoKeyReachesTheModelsThatReadIt) {
     for (const StereoSetting& s : StereoSettings()) {
-        const SceneSpec spec =
-            Spec(std::string("{depth_noise: realsense, stereo: {") + s.key + ": 0.125}}");
-        const FrameDescription f = SampleFrame(spec, AssetLibrary(spec), 0);
-        ASSERT_TRUE(f.stereo_depth);
-        EXPECT_EQ(f.stereo_depth->model.*s.field, 0.125) << s.key;
+        const std::string key = s.key;
+        const double value = key == "block_size_px" || key == "lr_agree_threshold" ? 3 : 0.125;
+        for (const auto& [model, bit] : {std::pair{"realsense", kAnalyticStereo}, std::pair{"active_stereo", kActiveStereo}}) {
+            const SceneSpec spec = Spec(std::string("{depth_noise: ") + model + ", stereo: {" + key + ": " +
+                                        std::to_string(value) + "}}");
+            const FrameDescription f = SampleFrame(spec, AssetLibrary(spec), 0);
+            ASSERT_TRUE(f.stereo_depth);
+            EXPECT_EQ(f.stereo_depth->active, bit == kActiveStereo);
+            if (s.models & bit) {
+                EXPECT_EQ(f.stereo_depth->model.*s.field, value) << key << " " << model;
+            } else {
+                EXPECT_NE(f.stereo_depth->model.*s.field, value) << key << " " << model;
+                EXPECT_TRUE(f.draws.empty()) << key << " " << model;
+            }
+        }
     }
     const SceneSpec spec =
         Spec("{depth_noise: realsense, stereo: {invalid_band: false, occlusion: false}}");
@@ -92,7 +103,7 @@ TEST(SamplerDepthTest, StereoSettingsAreDrawnPerFrameAndRecorded) {
 
 TEST(SamplerDepthTest, DepthNoiseChoiceFollowsItsWeights) {
     const SceneSpec spec = Spec("{depth_noise: {choice: [none, realsense], weights: [1, 3]}}");
-    EXPECT_TRUE(spec.sensor.realsense_depth);
+    EXPECT_TRUE(spec.sensor.stereo_depth);
     const AssetLibrary assets(spec);
     const int frames = 2000;
     int realsense = 0;
@@ -107,10 +118,10 @@ TEST(SamplerDepthTest, DepthNoiseChoiceFollowsItsWeights) {
 }
 
 TEST(SamplerDepthTest, ANamedDepthModelDrawsNothing) {
-    for (const char* model : {"none", "realsense"}) {
+    for (const char* model : {"none", "realsense", "active_stereo"}) {
         const SceneSpec spec = Spec(std::string("{depth_noise: ") + model + "}");
         const FrameDescription f = SampleFrame(spec, AssetLibrary(spec), 0);
-        EXPECT_EQ(f.stereo_depth.has_value(), std::string(model) == "realsense");
+        EXPECT_EQ(f.stereo_depth.has_value(), std::string(model) != "none");
         EXPECT_TRUE(f.draws.empty()) << model;
     }
 }

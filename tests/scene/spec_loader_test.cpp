@@ -148,7 +148,7 @@ output: {}
     EXPECT_TRUE(constant(plants.lod, 0.5));
     EXPECT_EQ(plants.variants, 8);
     EXPECT_FALSE(plants.leaf_cards);
-    EXPECT_FALSE(s.sensor.realsense_depth);
+    EXPECT_FALSE(s.sensor.stereo_depth);
     EXPECT_EQ(s.sensor.depth_alignment, DepthAlignment::kAlignedToColor);
     const ColorSensorSpec& color = *s.sensor.color;
     EXPECT_TRUE(constant(color.exposure_ev, 0));
@@ -205,7 +205,7 @@ namespace {
 TEST(SpecLoaderTest, IncludeReplacesTheSectionsTheIncludingFileGives) {
     const SceneSpec s = LoadSceneSpec(testing::SourceDir() / "scenes" / "realsense.yaml");
     EXPECT_EQ(s.camera.intrinsics.name.rfind("realsense_d435", 0), 0u) << s.camera.intrinsics.name;
-    EXPECT_TRUE(s.sensor.realsense_depth);
+    EXPECT_TRUE(s.sensor.stereo_depth);
     EXPECT_EQ(s.fruit.size(), 6u);  // inherited from demo.yaml
     EXPECT_EQ(s.seed, 2026u);
     EXPECT_NE(ResolvedSpecYaml(s).find("preset"), std::string::npos);

@@ -18,7 +18,7 @@ TEST(SpecOverrideTest, OverridesReachOwnAndIncludedSectionsAndAddMissingKeys) {
                                       {{"sensor.depth_noise", "none", kAt},      // realsense.yaml's own section
                                        {"lights.0.intensity", "7", kAt},         // inherited from demo.yaml
                                        {"fruit.1.count", "{choice: [0, 2]}", kAt}});  // not in demo.yaml
-    EXPECT_FALSE(s.sensor.realsense_depth);
+    EXPECT_FALSE(s.sensor.stereo_depth);
     EXPECT_EQ(s.lights.at(0).intensity.kind, Scalar::Kind::kConstant);
     EXPECT_EQ(s.lights.at(0).intensity.a, 7);
     EXPECT_EQ(s.fruit.at(1).count.choices, (std::vector<double>{0, 2}));
@@ -27,7 +27,7 @@ TEST(SpecOverrideTest, OverridesReachOwnAndIncludedSectionsAndAddMissingKeys) {
 
     // The resolved spec is an ordinary spec with the overrides written in.
     const SceneSpec again = ParseSceneSpec(ResolvedSpecYaml(s), Scenes() / "resolved.yaml");
-    EXPECT_FALSE(again.sensor.realsense_depth);
+    EXPECT_FALSE(again.sensor.stereo_depth);
     EXPECT_EQ(again.lights.at(0).intensity.a, 7);
     EXPECT_EQ(again.fruit.at(1).count.choices, (std::vector<double>{0, 2}));
     EXPECT_EQ(ResolvedSpecYaml(again).substr(ResolvedSpecYaml(again).find('\n')),

@@ -61,6 +61,14 @@ void MergeDatasets(const std::vector<fs::path>& shards, const fs::path& out) {
             fs::copy_file(from / name, out / name, fs::copy_options::overwrite_existing, ec);
             if (ec) ThrowIo("cannot copy " + (from / name).string() + " to " + out.string() + ": " + ec.message());
         }
+        // The optional IR pair (output.ir_images), under the frame's stem.
+        const std::string ir_name = fs::path(f.image.file_name).stem().string() + ".png";
+        for (const char* sub : {"ir_left", "ir_right"}) {
+            if (!fs::is_regular_file(from / sub / ir_name)) continue;
+            fs::create_directories(out / sub, ec);
+            fs::copy_file(from / sub / ir_name, out / sub / ir_name, fs::copy_options::overwrite_existing, ec);
+            if (ec) ThrowIo("cannot copy " + (from / sub / ir_name).string() + " to " + out.string() + ": " + ec.message());
+        }
     }
     exporters::WriteFileAtomically(out / "scene.yaml", exporters::ReadFile(shards.front() / "scene.yaml"));
     if (wagner) exporters::WriteWagnerDataset(out, merged);
