@@ -22,6 +22,14 @@ target_link_libraries(scene_tests PRIVATE opencv_imgcodecs)  # the loader tests 
 berrysynth_layer_tests(renderer renderer render berrysynth_renderer)
 target_sources(renderer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/renderer/test_scenes.cpp)
 target_link_libraries(renderer_tests PRIVATE opencv_imgcodecs opencv_imgproc)  # the backdrop and picture tests write PNGs
+# Active stereo against published D4xx figures (renderer/active_stereo_validation.cpp, not a
+# *_test.cpp so that renderer_tests leaves it out): about 20 s of renders and matching, label slow.
+add_executable(active_stereo_tests ${CMAKE_CURRENT_SOURCE_DIR}/renderer/active_stereo_validation.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/renderer/test_scenes.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.cpp)
+target_link_libraries(active_stereo_tests PRIVATE berrysynth_renderer GTest::gtest_main)
+target_compile_definitions(active_stereo_tests PRIVATE
+    BERRYSYNTH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" BERRYSYNTH_BINARY_DIR="${CMAKE_BINARY_DIR}")
+gtest_discover_tests(active_stereo_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
 # The BOP writer's test renders a dataset through the pipeline.
 berrysynth_layer_tests(exporters exporters render berrysynth_exporters berrysynth_pipeline opencv_imgproc)
 target_sources(exporters_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/renderer/test_scenes.cpp)
