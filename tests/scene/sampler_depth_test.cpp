@@ -49,11 +49,14 @@ TEST(SamplerDepthTest, LeftOutStereoKeysKeepTheModelsDefaults) {
 }
 
 // Each key reaches the model that reads it, and only that one: 0.125 (3 for the two keys whose
-// range starts at 1) lies in every key's range and is no key's default.
+// range starts at 1, 0.0625 for the emitter offsets, within ±0.1 m) lies in every key's range
+// and is no key's default.
 TEST(SamplerDepthTest, EveryStereoKeyReachesTheModelsThatReadIt) {
     for (const StereoSetting& s : StereoSettings()) {
         const std::string key = s.key;
-        const double value = key == "block_size_px" || key == "lr_agree_threshold" ? 3 : 0.125;
+        const double value = key == "block_size_px" || key == "lr_agree_threshold" ? 3
+                             : key.starts_with("emitter_offset")                    ? 0.0625
+                                                                                    : 0.125;
         for (const auto& [model, bit] : {std::pair{"realsense", kAnalyticStereo}, std::pair{"active_stereo", kActiveStereo}}) {
             const SceneSpec spec = Spec(std::string("{depth_noise: ") + model + ", stereo: {" + key + ": " +
                                         std::to_string(value) + "}}");
