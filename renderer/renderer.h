@@ -21,6 +21,7 @@ class GlContext;
 class Rasterizer;
 class RayCaster;
 class DistortionResampler;
+struct DotPattern;
 class Worker;
 
 class Renderer {
@@ -50,8 +51,16 @@ private:
     // silhouettes) on the cast's thread beside the lighting pass.
     RenderedFrame DrawAndCast(const scene::FrameDescription& frame,
                               const std::function<void(RenderedFrame&)>& labels, RenderedFrame reuse = {});
-    // The depth image of a frame with stereo_depth: on the colour grid, or the depth stream's.
-    cv::Mat MeasureStereoDepth(const scene::FrameDescription& frame);
+    // The instance ids and depth of `frame` alone (no shadow rays), cast on this thread and the
+    // worker.
+    void CastBeside(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m);
+    // The depth image of a frame with stereo_depth, given its render so far (its colour image
+    // before the colour sensor's noise; the IR pair lands there): on the colour grid, or the
+    // depth stream's.
+    cv::Mat MeasureStereoDepth(const scene::FrameDescription& frame, RenderedFrame& out);
+    // Active stereo (renderer/active_stereo.h) from the depth imager's frame: depth on its grid.
+    cv::Mat MeasureActiveStereo(const scene::FrameDescription& depth_frame,
+                                const scene::FrameDescription::StereoDepth& stereo, uint64_t seed, RenderedFrame& out);
 
     std::unique_ptr<GlContext> context_;
     std::unique_ptr<Rasterizer> rasterizer_;
@@ -63,6 +72,7 @@ private:
     // The last distorted camera's resampling maps (far dearer to build than to apply; a run has
     // one camera per thread, and one Renderer per thread).
     std::unique_ptr<DistortionResampler> lens_;
+    std::unique_ptr<DotPattern> pattern_;  // the last active-stereo frame's projector pattern
 };
 
 }  // namespace berrysynth::renderer
