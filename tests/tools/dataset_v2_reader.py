@@ -19,7 +19,8 @@ Usage:
 Besides the three specs, BERRYSYNTH mode renders: demo.yaml's second frame alone (--shard 1/2,
 whose ids and labels must equal the full run's), realsense.yaml and foliage.yaml with
 `sensor: {depth_noise: none}` (labels, flags and instance maps must equal the noisy run's:
-"flags never depend on the sensor's noise"), and demo.yaml through a brown_conrady and an
+"flags never depend on the sensor's noise"), realsense.yaml with `depth_noise: active_stereo`
+and `output.ir_images` (the same, and ir_left/ and ir_right/ hold the images' stems), and demo.yaml through a brown_conrady and an
 inverse_brown_conrady lens (keypoints must project through the lens model). Exit status 0 only
 when nothing disagrees.
 """
@@ -846,6 +847,9 @@ def render_and_check(binary, report):
             specs[f"{name}+depth_noise=none"] = (write_spec(
                 out(f"{name}.ideal.yaml"), f"include: {spec}\nsensor: {{depth_noise: none}}\n"),
                 FRAMES)
+        specs["realsense.yaml+active_stereo"] = (write_spec(
+            out("realsense.active.yaml"), f"include: {realsense}\n"
+            "sensor: {depth_noise: active_stereo}\noutput: {ir_images: true}\n"), FRAMES)
         for model in ("brown_conrady", "inverse_brown_conrady"):
             specs[f"demo.yaml+{model}"] = (write_spec(
                 out(f"{model}.yaml"), f"include: {demo}\n" + lens.format(model=model)), 1)
@@ -856,9 +860,14 @@ def render_and_check(binary, report):
         check_dataset(report, out("shard"), "demo.yaml --shard 1/2", frames=[1])
         compare_labels(report, "demo.yaml --shard 1/2", out("demo.yaml"), out("shard"),
                        "v1 ids stable (a shard = the whole run)")
-        for name in ("realsense.yaml", "foliage.yaml"):
-            compare_labels(report, f"{name} vs depth_noise=none", out(f"{name}+depth_noise=none"),
-                           out(name), "v2 labels and flags do not depend on the depth model")
+        for name in ("realsense.yaml", "foliage.yaml", "realsense.yaml+active_stereo"):
+            ideal = name.split("+")[0] + "+depth_noise=none"
+            compare_labels(report, f"{name} vs depth_noise=none", out(ideal), out(name),
+                           "v2 labels and flags do not depend on the depth model")
+        for folder in ("ir_left", "ir_right"):
+            if not os.path.isdir(out(f"realsense.yaml+active_stereo/{folder}")):
+                report.fail("realsense.yaml+active_stereo", "-", "-", f"v2 output.ir_images writes {folder}/",
+                            "the folder", "none")
 
 
 # ---------------------------------------------------------------------------------------------
