@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 #include <vector>
 
 #include "scene/color.h"
@@ -20,7 +22,51 @@ constexpr int kEncodeSteps = 1 << 14;
 
 }  // namespace
 
-bool ActsOnLight(const scene::ColorSensor& sensor) { return sensor.vignetting > 0 || sensor.full_well_e > 0; }
+bool ActsOnLight(const scene::ColorSensor& sensor) {
+    return sensor.aperture_m > 0 || sensor.vignetting > 0 || sensor.full_well_e > 0;
+}
+
+void ApplyDefocus(const scene::ColorSensor& sensor, const scene::CameraIntrinsics& camera, const cv::Mat& depth_m,
+                  cv::Mat& color_bgr) {
+    BERRYSYNTH_CHECK(sensor.aperture_m > 0 && sensor.focus_distance_m > 0 && color_bgr.type() == CV_32FC3 &&
+                     depth_m.type() == CV_32F && depth_m.size() == color_bgr.size());
+    cv::Mat radius(depth_m.size(), CV_32F);
+    const float scale = static_cast<float>(0.5 * camera.fx * sensor.aperture_m);
+    for (int y = 0; y < depth_m.rows; ++y) {
+        for (int x = 0; x < depth_m.cols; ++x) {
+            const float z = depth_m.at<float>(y, x);
+            radius.at<float>(y, x) = std::min(kMaxDefocusRadiusPx, scale * std::abs(1 / sensor.focus_distance_m - (z > 0 ? 1 / z : 0.0f)));
+        }
+    }
+    // Each pixel searches as far as the largest disc near it reaches.
+    cv::Mat reach;
+    const int r_max = static_cast<int>(std::ceil(kMaxDefocusRadiusPx));
+    cv::dilate(radius, reach, cv::Mat::ones(2 * r_max + 1, 2 * r_max + 1, CV_8U));
+    const cv::Mat in = color_bgr.clone();
+    const auto farther = [](float a, float b) { return (a <= 0 ? INFINITY : a) > (b <= 0 ? INFINITY : b); };
+    cv::parallel_for_(cv::Range(0, in.rows), [&](const cv::Range& rows) {
+        for (int y = rows.start; y < rows.end; ++y) {
+            for (int x = 0; x < in.cols; ++x) {
+                const int r = static_cast<int>(std::ceil(reach.at<float>(y, x)));
+                const float own = radius.at<float>(y, x), z = depth_m.at<float>(y, x);
+                cv::Vec3f sum(0, 0, 0);
+                float weight = 0;
+                for (int v = std::max(0, y - r); v <= std::min(in.rows - 1, y + r); ++v) {
+                    for (int u = std::max(0, x - r); u <= std::min(in.cols - 1, x + r); ++u) {
+                        const float d2 = static_cast<float>((u - x) * (u - x) + (v - y) * (v - y));
+                        const float rn = std::max(0.5f, radius.at<float>(v, u));
+                        if (d2 > rn * rn) continue;
+                        if (farther(depth_m.at<float>(v, u), z) && d2 > own * own) continue;
+                        const float w = 1 / (rn * rn);
+                        sum += w * in.at<cv::Vec3f>(v, u);
+                        weight += w;
+                    }
+                }
+                color_bgr.at<cv::Vec3f>(y, x) = sum / weight;
+            }
+        }
+    });
+}
 
 void ApplyColorSensor(const scene::ColorSensor& sensor, const scene::CameraIntrinsics& camera,
                       uint64_t seed, cv::Mat& color_bgr) {

@@ -13,9 +13,21 @@
 
 namespace berrysynth::renderer {
 
-// Whether the sensor acts on the light (vignetting or noise): then the raster pass hands it the
-// colour as linear floats (Rasterizer::Shade), else as 8-bit sRGB it leaves as it is.
+// Whether the camera acts on the light (defocus, vignetting or noise): then the raster pass hands
+// it the colour as linear floats (Rasterizer::Shade), else as 8-bit sRGB it leaves as it is.
 bool ActsOnLight(const scene::ColorSensor& sensor);
+
+// The largest circle of confusion's radius that ApplyDefocus spreads a pixel over.
+inline constexpr float kMaxDefocusRadiusPx = 12;
+
+// Thin-lens defocus of color_bgr (CV_32FC3 linear light) by depth_m (CV_32F z-depth on the same
+// grid, 0 = nothing hit: at infinity), with sensor.aperture_m > 0: a point at depth z spreads
+// over a disc of radius fx * aperture_m * |1/focus_distance_m - 1/z| / 2 pixels (at most
+// kMaxDefocusRadiusPx), each pixel gathering the discs that cover it, weighted by 1 / their
+// area; a disc from farther away than the pixel counts only inside the pixel's own disc, so a
+// sharp foreground edge is not washed over by the blurred background behind it.
+void ApplyDefocus(const scene::ColorSensor& sensor, const scene::CameraIntrinsics& camera, const cv::Mat& depth_m,
+                  cv::Mat& color_bgr);
 
 // color_bgr: CV_32FC3 linear light, unclipped (ActsOnLight), replaced by its CV_8UC3 sRGB
 // image; or CV_8UC3, left as it is. Each linear value is dimmed by

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <numbers>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "renderer/asset_cache.h"
@@ -88,7 +89,11 @@ namespace {
     X(PFNGLBINDTEXTUREUNITPROC, BindTextureUnit)                                                \
     X(PFNGLSCISSORPROC, Scissor)                                                                \
     X(PFNGLFRONTFACEPROC, FrontFace)                                                            \
-    X(PFNGLUNIFORM1IVPROC, Uniform1iv)
+    X(PFNGLUNIFORM1IVPROC, Uniform1iv)                                                          \
+    X(PFNGLUNIFORM2FVPROC, Uniform2fv)                                                          \
+    X(PFNGLTEXTURESTORAGE2DMULTISAMPLEPROC, TextureStorage2DMultisample)                        \
+    X(PFNGLNAMEDRENDERBUFFERSTORAGEMULTISAMPLEPROC, NamedRenderbufferStorageMultisample)        \
+    X(PFNGLGETMULTISAMPLEFVPROC, GetMultisamplefv)
 
 struct Gl {
 #define BERRYSYNTH_GL_MEMBER(type, name) type name = nullptr;
@@ -229,14 +234,28 @@ void main() { gl_Position = vec4(gl_VertexID == 1 ? 3.0 : -1.0, gl_VertexID == 2
 
 // GGX microfacet specular (Smith-Schlick visibility, Schlick Fresnel) over a Lambert base, so
 // that the material's roughness sets how tight and bright a berry's highlight is; a hemisphere
-// ambient term; lights shadowed where the ray cast's shadow rays say (RayCaster::Begin). Lighting
-// in linear RGB times the sensor's gain, output encoded to sRGB. Pixels where nothing was drawn (z = 0) are left to the CPU (sky, backdrop).
+// ambient term, occluded where the ray cast's ambient occlusion says; lights shadowed where its
+// shadow rays say (RayCaster::Begin). Lighting in linear RGB times the sensor's gain, output
+// encoded to sRGB. Pixels where nothing was drawn (z = 0) are left to the CPU (sky, backdrop).
+// With BERRYSYNTH_MULTISAMPLE (render.antialias above 1) the G-buffer holds 4 samples per texel
+// and `supersample` texels along each side of a pixel: each sample that a new surface covers is
+// shaded (a triangle's fragment fills all the samples it covers with one value, so inside a
+// triangle a pixel is shaded once), with the pixel's own shadow and occlusion masks, and the
+// output is the mean of the covered samples' light with alpha the fraction covered, for the CPU
+// to blend with the background in linear light.
 const char* kLightingFragmentShader = R"(#version 450 core
 layout(location = 0) out vec4 out_color;
 const int kMaxLights = 8;
 const float kPi = 3.14159265;
-uniform usampler2D gbuffer;  // as the geometry pass packs it
+#ifdef BERRYSYNTH_MULTISAMPLE
+uniform usampler2DMS gbuffer;  // as the geometry pass packs it
+uniform int supersample;
+uniform vec2 sample_position[4];  // within a texel, as glGetMultisamplefv reports them
+#else
+uniform usampler2D gbuffer;
+#endif
 uniform vec4 intrinsics;  // fx, fy, cx, cy
+uniform int occlusion_layer;  // lit_masks' layer of the ambient occlusion; -1: none
 uniform int light_count;
 uniform vec4 light_vector[kMaxLights];  // xyz: direction the light travels (w = 0) or position (w = 1)
 uniform vec3 light_radiance[kMaxLights];
@@ -277,28 +296,20 @@ vec3 ToSrgb(vec3 c) {
 }
 // The pixel's output: sRGB for the 8-bit target, or, in the variant with BERRYSYNTH_LINEAR, the
 // linear light unclipped into the float target, for the colour sensor (ApplyColorSensor).
-vec4 Output(vec3 c) {
+vec4 Output(vec3 c, float coverage) {
 #ifdef BERRYSYNTH_LINEAR
-    return vec4(c, 1.0);
+    return vec4(c, coverage);
 #else
-    return vec4(ToSrgb(c), 1.0);
+    return vec4(ToSrgb(c), coverage);
 #endif
 }
-void main() {
-    ivec2 px = ivec2(gl_FragCoord.xy);
-    uvec4 g = texelFetch(gbuffer, px, 0);
-    float z = uintBitsToFloat(g.x);
-    if (z <= 0.0) {
-#ifdef BERRYSYNTH_ENVIRONMENT
-        vec3 ray = vec3((vec2(px) - intrinsics.zw) / intrinsics.xy, 1.0);
-        out_color = Output(EnvironmentRadiance(ray) * gain_rgb);
-#else
-        out_color = vec4(0.0);
-#endif
-        return;
-    }
-    // Pixel (u, v) is drawn at window coordinates (u + 0.5, v + 0.5).
-    vec3 p_cam = z * vec3((vec2(px) - intrinsics.zw) / intrinsics.xy, 1.0);
+// The camera ray through `at`, in pixel coordinates (pixel (u, v)'s centre is at (u, v); it is
+// drawn at window coordinates (u + 0.5, v + 0.5)).
+vec3 Ray(vec2 at) { return vec3((at - intrinsics.zw) / intrinsics.xy, 1.0); }
+// The light, times the sensor's gain, that leaves the surface packed in g (z > 0) towards the
+// camera through `at`, lit and occluded as pixel px's masks say.
+vec3 Shade(uvec4 g, vec2 at, ivec2 px) {
+    vec3 p_cam = uintBitsToFloat(g.x) * Ray(at);
     vec2 bs = unpackHalf2x16(g.z);
     vec3 albedo = vec3(unpackHalf2x16(g.y), bs.x);
     float specular = bs.y;
@@ -315,6 +326,7 @@ void main() {
     float hemi = 0.5 + 0.5 * dot(n, up_cam);
     vec3 c = albedo * mix(ambient_ground, ambient_sky, hemi);
 #endif
+    if (occlusion_layer >= 0) c *= texelFetch(lit_masks, ivec3(px, occlusion_layer), 0).r;
     float a = max(roughness * roughness, 1e-3);
     float a2 = a * a;
     float k = (roughness + 1.0) * (roughness + 1.0) / 8.0;  // Karis' k for analytic lights
@@ -344,7 +356,50 @@ void main() {
         float spec = kPi * ggx * vis * fresnel;
         c += lit * e * ndl * (albedo * (1.0 - specular) + vec3(spec));
     }
-    out_color = Output(c * gain_rgb);
+    return c * gain_rgb;
+}
+void main() {
+    ivec2 px = ivec2(gl_FragCoord.xy);
+#ifdef BERRYSYNTH_MULTISAMPLE
+    vec3 sum = vec3(0.0);
+    int covered = 0;
+    uvec4 last = uvec4(0u);  // the last sample shaded (z = 0: none yet)
+    vec3 last_light = vec3(0.0);
+    for (int ty = 0; ty < supersample; ++ty) {
+        for (int tx = 0; tx < supersample; ++tx) {
+            ivec2 texel = px * supersample + ivec2(tx, ty);
+            for (int s = 0; s < 4; ++s) {
+                uvec4 g = texelFetch(gbuffer, texel, s);
+                vec2 at = (vec2(texel) + sample_position[s]) / float(supersample) - 0.5;
+                if (uintBitsToFloat(g.x) <= 0.0) {
+#ifdef BERRYSYNTH_ENVIRONMENT
+                    sum += EnvironmentRadiance(Ray(at)) * gain_rgb;
+                    ++covered;
+#endif
+                    continue;
+                }
+                if (g != last) {
+                    last = g;
+                    last_light = Shade(g, at, px);
+                }
+                sum += last_light;
+                ++covered;
+            }
+        }
+    }
+    out_color = covered == 0 ? vec4(0.0) : Output(sum / float(covered), float(covered) / float(4 * supersample * supersample));
+#else
+    uvec4 g = texelFetch(gbuffer, px, 0);
+    if (uintBitsToFloat(g.x) <= 0.0) {
+#ifdef BERRYSYNTH_ENVIRONMENT
+        out_color = Output(EnvironmentRadiance(Ray(vec2(px))) * gain_rgb, 1.0);
+#else
+        out_color = vec4(0.0);
+#endif
+        return;
+    }
+    out_color = Output(Shade(g, vec2(px), px), 1.0);
+#endif
 }
 )";
 
@@ -365,25 +420,38 @@ struct GpuMesh {
 constexpr float kNearM = 0.005f;
 constexpr float kFarM = 200.0f;
 
-// The read-back RGBA (of T: uint8_t or float) to BGR; where nothing was hit (depth 0, and no
-// environment) the backdrop picture through `table` (per BGR channel and 8-bit value) or `sky`.
+// The shaded colour `front` over `back` where it covers `alpha` of the pixel, in linear light:
+// 8-bit sRGB, or linear float.
+cv::Vec3b Over(const cv::Vec3b& front, const cv::Vec3b& back, uint8_t alpha) {
+    const float a = alpha / 255.0f;
+    cv::Vec3b out;
+    for (int c = 0; c < 3; ++c) {
+        const float linear = a * scene::SrgbToLinear(front[c] / 255.0f) + (1 - a) * scene::SrgbToLinear(back[c] / 255.0f);
+        out[c] = static_cast<uint8_t>(std::lround(255 * scene::LinearToSrgb(linear)));
+    }
+    return out;
+}
+cv::Vec3f Over(const cv::Vec3f& front, const cv::Vec3f& back, float alpha) { return alpha * front + (1 - alpha) * back; }
+
+// The read-back RGBA (of T: uint8_t or float; alpha the fraction of the pixel drawn, the
+// environment counting as drawn) to BGR, over the backdrop picture through `table` (per BGR
+// channel and 8-bit value) or `sky`.
 template <typename T>
-void ComposeBackground(const cv::Mat& rgba, const cv::Mat& depth_m, const cv::Mat* picture,
-                       const std::array<std::array<T, 256>, 3>& table, const cv::Vec<T, 3>& sky,
-                       bool environment, cv::Mat& color_bgr) {
+void ComposeBackground(const cv::Mat& rgba, const cv::Mat* picture, const std::array<std::array<T, 256>, 3>& table,
+                       const cv::Vec<T, 3>& sky, cv::Mat& color_bgr) {
+    constexpr T kOpaque = std::is_same_v<T, uint8_t> ? 255 : 1;
     for (int y = 0; y < rgba.rows; ++y) {
         const cv::Vec<T, 4>* in = rgba.ptr<cv::Vec<T, 4>>(y);
-        const float* d = depth_m.ptr<float>(y);
         const cv::Vec3b* back = picture ? picture->ptr<cv::Vec3b>(y) : nullptr;
         cv::Vec<T, 3>* out = color_bgr.ptr<cv::Vec<T, 3>>(y);
         for (int x = 0; x < rgba.cols; ++x) {
-            if (d[x] > 0 || environment) {
-                out[x] = cv::Vec<T, 3>(in[x][2], in[x][1], in[x][0]);
-            } else if (back) {
-                out[x] = cv::Vec<T, 3>(table[0][back[x][0]], table[1][back[x][1]], table[2][back[x][2]]);
-            } else {
-                out[x] = sky;
+            const cv::Vec<T, 3> front(in[x][2], in[x][1], in[x][0]);
+            if (in[x][3] >= kOpaque) {
+                out[x] = front;
+                continue;
             }
+            const cv::Vec<T, 3> behind = back ? cv::Vec<T, 3>(table[0][back[x][0]], table[1][back[x][1]], table[2][back[x][2]]) : sky;
+            out[x] = in[x][3] <= 0 ? behind : Over(front, behind, in[x][3]);
         }
     }
 }
@@ -394,10 +462,12 @@ struct Rasterizer::Impl {
     GlContext& context;
     Gl gl;
     GLuint geometry_program[kVariants] = {};
-    // [environment][linear]: plain and BERRYSYNTH_ENVIRONMENT, so that frames without a panorama
-    // do not carry its lookups behind a uniform branch (whether llvmpipe skips such a branch was
-    // not measured); each writing sRGB or, with BERRYSYNTH_LINEAR, linear light.
-    GLuint lighting_program[2][2] = {};
+    // [environment][linear][multisample]: plain and BERRYSYNTH_ENVIRONMENT, so that frames
+    // without a panorama do not carry its lookups behind a uniform branch (whether llvmpipe skips
+    // such a branch was not measured); each writing sRGB or, with BERRYSYNTH_LINEAR, linear light;
+    // each reading one G-buffer sample per pixel or, with BERRYSYNTH_MULTISAMPLE, several.
+    // Linked when a frame first needs them (LightingProgram).
+    GLuint lighting_program[2][2][2] = {};
     GLuint empty_vao = 0;  // the lighting pass's triangle has no vertex data
     // The geometry pass draws into the G-buffer texture (kGeometryFragmentShader) and a depth
     // buffer; the lighting pass reads it and draws the colour.
@@ -406,9 +476,11 @@ struct Rasterizer::Impl {
     GLuint linear_fbo = 0;  // the lighting pass's float target, where the colour sensor acts on the light
     GLuint gbuffer = 0;
     GLuint renderbuffers[3] = {};  // depth, colour (sRGB, 8-bit), colour (linear, float)
-    GLuint lit_masks = 0;  // GL_TEXTURE_2D_ARRAY, R8, a layer per shadowed light
+    GLuint lit_masks = 0;  // GL_TEXTURE_2D_ARRAY, R8, a layer per shadowed light and the occlusion
     int lit_layers = 0;
-    int width = 0, height = 0;
+    int width = 0, height = 0;  // the frame's pixels
+    int antialias = 1;          // render.antialias: the G-buffer's size and samples follow from it
+    std::array<float, 8> sample_position{};  // of the G-buffer's 4 samples, with antialias > 1
     AssetCache<GpuMesh> meshes;  // by asset id
     // The last environment panorama uploaded: a run shows one.
     std::shared_ptr<const scene::Panorama> environment_panorama;
@@ -466,6 +538,17 @@ struct Rasterizer::Impl {
         return p;
     }
 
+    GLuint LightingProgram(bool environment, bool linear, bool multisample) {
+        GLuint& program = lighting_program[environment][linear][multisample];
+        if (program == 0) {
+            const std::string defines = std::string(environment ? "#define BERRYSYNTH_ENVIRONMENT\n" : "") +
+                                        (linear ? "#define BERRYSYNTH_LINEAR\n" : "") +
+                                        (multisample ? "#define BERRYSYNTH_MULTISAMPLE\n" : "");
+            program = Link(kLightingVertexShader, kLightingFragmentShader, defines.c_str());
+        }
+        return program;
+    }
+
     GLuint EnvironmentTexture(const std::shared_ptr<const scene::Panorama>& p) {
         if (p == environment_panorama) return environment_texture;
         if (environment_texture) gl.DeleteTextures(1, &environment_texture);
@@ -518,19 +601,31 @@ struct Rasterizer::Impl {
         CheckGl("shadow mask setup");
     }
 
-    void Resize(int w, int h) {
-        if (w == width && h == height) return;
+    // Texels of the G-buffer along each side of a pixel.
+    int Supersample() const { return antialias == 4 ? 2 : 1; }
+
+    void Resize(int w, int h, int aa) {
+        if (w == width && h == height && aa == antialias) return;
         if (geometry_fbo) ReleaseFramebuffers();
         if (lit_masks) gl.DeleteTextures(1, &lit_masks);
         lit_masks = 0;
         lit_layers = 0;
-        gl.CreateTextures(GL_TEXTURE_2D, 1, &gbuffer);
-        gl.TextureStorage2D(gbuffer, 1, GL_RGBA32UI, w, h);
-        // Integer textures are incomplete with the default (linear) filters.
-        gl.TextureParameteri(gbuffer, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-        gl.TextureParameteri(gbuffer, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        antialias = aa;
+        const int gw = w * Supersample(), gh = h * Supersample();
         gl.CreateRenderbuffers(3, renderbuffers);
-        gl.NamedRenderbufferStorage(renderbuffers[0], GL_DEPTH_COMPONENT32F, w, h);
+        if (aa == 1) {
+            gl.CreateTextures(GL_TEXTURE_2D, 1, &gbuffer);
+            gl.TextureStorage2D(gbuffer, 1, GL_RGBA32UI, w, h);
+            // Integer textures are incomplete with the default (linear) filters.
+            gl.TextureParameteri(gbuffer, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+            gl.TextureParameteri(gbuffer, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+            gl.NamedRenderbufferStorage(renderbuffers[0], GL_DEPTH_COMPONENT32F, w, h);
+        } else {
+            // 4 samples: llvmpipe's only multisample count (GL_MAX_INTEGER_SAMPLES is 4).
+            gl.CreateTextures(GL_TEXTURE_2D_MULTISAMPLE, 1, &gbuffer);
+            gl.TextureStorage2DMultisample(gbuffer, 4, GL_RGBA32UI, gw, gh, GL_TRUE);
+            gl.NamedRenderbufferStorageMultisample(renderbuffers[0], 4, GL_DEPTH_COMPONENT32F, gw, gh);
+        }
         gl.NamedRenderbufferStorage(renderbuffers[1], GL_RGBA8, w, h);
         gl.NamedRenderbufferStorage(renderbuffers[2], GL_RGBA32F, w, h);
         gl.CreateFramebuffers(1, &geometry_fbo);
@@ -548,6 +643,10 @@ struct Rasterizer::Impl {
         }
         width = w;
         height = h;
+        if (aa > 1) {
+            gl.BindFramebuffer(GL_FRAMEBUFFER, geometry_fbo);
+            for (GLuint i = 0; i < 4; ++i) gl.GetMultisamplefv(GL_SAMPLE_POSITION, i, &sample_position[2 * i]);
+        }
         CheckGl("framebuffer setup");
     }
 
@@ -635,12 +734,6 @@ struct Rasterizer::Impl {
 
 Rasterizer::Rasterizer(GlContext& context) : impl_(std::make_unique<Impl>(context)) {
     for (int v = 0; v < kVariants; ++v) impl_->geometry_program[v] = impl_->Link(kVertexShader, kGeometryFragmentShader, kVariantDefines[v]);
-    for (const bool environment : {false, true}) {
-        for (const bool linear : {false, true}) {
-            const std::string defines = std::string(environment ? "#define BERRYSYNTH_ENVIRONMENT\n" : "") + (linear ? "#define BERRYSYNTH_LINEAR\n" : "");
-            impl_->lighting_program[environment][linear] = impl_->Link(kLightingVertexShader, kLightingFragmentShader, defines.c_str());
-        }
-    }
     impl_->gl.CreateVertexArrays(1, &impl_->empty_vao);
 }
 
@@ -651,8 +744,12 @@ Rasterizer::~Rasterizer() {
     if (impl_->lit_masks) gl.DeleteTextures(1, &impl_->lit_masks);
     if (impl_->environment_texture) gl.DeleteTextures(1, &impl_->environment_texture);
     for (const GLuint program : impl_->geometry_program) gl.DeleteProgram(program);
-    for (const auto& programs : impl_->lighting_program) {
-        for (const GLuint program : programs) gl.DeleteProgram(program);
+    for (const auto& by_linear : impl_->lighting_program) {
+        for (const auto& programs : by_linear) {
+            for (const GLuint program : programs) {
+                if (program) gl.DeleteProgram(program);
+            }
+        }
     }
 }
 
@@ -666,7 +763,8 @@ void Rasterizer::DrawGeometry(const scene::FrameDescription& frame) {
     Gl& gl = r.gl;
     const scene::CameraIntrinsics& k = frame.camera;
     r.context.MakeCurrent();
-    r.Resize(k.width, k.height);
+    BERRYSYNTH_CHECK(frame.quality.antialias == 1 || frame.quality.antialias == 2 || frame.quality.antialias == 4);
+    r.Resize(k.width, k.height, frame.quality.antialias);
     gl.Enable(GL_DEPTH_TEST);
     gl.DepthFunc(GL_LESS);
     // The camera looks along +z of a right-handed frame (OpenCV's convention), which mirrors
@@ -678,9 +776,11 @@ void Rasterizer::DrawGeometry(const scene::FrameDescription& frame) {
 
     // Geometry pass.
     gl.BindFramebuffer(GL_FRAMEBUFFER, r.geometry_fbo);
-    gl.Viewport(0, 0, k.width, k.height);
+    gl.Viewport(0, 0, k.width * r.Supersample(), k.height * r.Supersample());
     // Pinhole projection of the OpenCV camera with the pixel centre (u, v) at window
-    // coordinates (u + 0.5, v + 0.5): rows come back top row first, so no flip is needed.
+    // coordinates (u + 0.5, v + 0.5): rows come back top row first, so no flip is needed. The
+    // same matrix serves a supersampled G-buffer, whose window coordinates are the pixels' times
+    // Supersample().
     const float w = static_cast<float>(k.width), h = static_cast<float>(k.height);
     Eigen::Matrix4f clip_from_camera = Eigen::Matrix4f::Zero();
     clip_from_camera(0, 0) = static_cast<float>(2 * k.fx / w);
@@ -756,11 +856,18 @@ void Rasterizer::Shade(const scene::FrameDescription& frame, const std::vector<c
     const GLuint colour_fbo = linear ? r.linear_fbo : r.lighting_fbo;
     gl.BindFramebuffer(GL_FRAMEBUFFER, colour_fbo);
     gl.Disable(GL_DEPTH_TEST);
-    const GLuint program = r.lighting_program[frame.environment.has_value()][linear];
+    const GLuint program = r.LightingProgram(frame.environment.has_value(), linear, r.antialias > 1);
     gl.UseProgram(program);
     const auto loc = [&](const char* name) { return gl.GetUniformLocation(program, name); };
     gl.BindTextureUnit(1, r.gbuffer);
     gl.Uniform1i(loc("gbuffer"), 1);
+    if (r.antialias > 1) {
+        gl.Uniform1i(loc("supersample"), r.Supersample());
+        gl.Uniform2fv(loc("sample_position"), 4, r.sample_position.data());
+    }
+    // Alpha 0 outside the shaded rectangle below: the background's.
+    const float transparent[4] = {0, 0, 0, 0};
+    gl.ClearNamedFramebufferfv(colour_fbo, GL_COLOR, 0, transparent);
     const float intrinsics[4] = {static_cast<float>(k.fx), static_cast<float>(k.fy), static_cast<float>(k.cx), static_cast<float>(k.cy)};
     gl.Uniform4fv(loc("intrinsics"), 1, intrinsics);
     const Eigen::Vector3f up_cam = (camera_from_world.linear() * Eigen::Vector3d::UnitZ()).cast<float>();
@@ -778,8 +885,10 @@ void Rasterizer::Shade(const scene::FrameDescription& frame, const std::vector<c
     for (int i = 0; i < light_count; ++i) {
         if (frame.lights[i].shadows) lit_layer[i] = layers++;
     }
+    const int occlusion_layer = frame.quality.occlusion_rays > 0 ? layers++ : -1;
     BERRYSYNTH_CHECK(lit.size() >= static_cast<size_t>(layers));
     r.ReserveLitMasks(std::max(layers, 1));
+    gl.Uniform1i(loc("occlusion_layer"), occlusion_layer);
     gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
     for (int layer = 0; layer < layers; ++layer) {
         BERRYSYNTH_CHECK(lit[layer].type() == CV_8U && lit[layer].cols == k.width && lit[layer].rows == k.height && lit[layer].isContinuous());
@@ -832,13 +941,17 @@ void Rasterizer::Shade(const scene::FrameDescription& frame, const std::vector<c
     rgba.create(k.height, k.width, linear ? CV_32FC4 : CV_8UC4);
     gl.NamedFramebufferReadBuffer(colour_fbo, GL_COLOR_ATTACHMENT0);
     gl.ReadPixels(0, 0, k.width, k.height, GL_RGBA, linear ? GL_FLOAT : GL_UNSIGNED_BYTE, rgba.data);
-    depth_m.create(k.height, k.width, CV_32F);
-    gl.BindFramebuffer(GL_FRAMEBUFFER, r.geometry_fbo);
-    gl.NamedFramebufferReadBuffer(r.geometry_fbo, GL_COLOR_ATTACHMENT0);
-    gl.ReadPixels(0, 0, k.width, k.height, GL_RED_INTEGER, GL_UNSIGNED_INT, depth_m.data);  // the float's bits
+    if (r.antialias == 1) {
+        depth_m.create(k.height, k.width, CV_32F);
+        gl.BindFramebuffer(GL_FRAMEBUFFER, r.geometry_fbo);
+        gl.NamedFramebufferReadBuffer(r.geometry_fbo, GL_COLOR_ATTACHMENT0);
+        gl.ReadPixels(0, 0, k.width, k.height, GL_RED_INTEGER, GL_UNSIGNED_INT, depth_m.data);  // the float's bits
+    } else {
+        depth_m.release();  // a multisampled G-buffer has no one depth per pixel
+    }
     r.CheckGl("read back");
-    // Background pixels (depth 0) get the sky colour or the backdrop picture, through the
-    // sensor's gain like the shaded pixels; the rest swap RGBA to BGR.
+    // Background pixels (alpha 0) get the sky colour or the backdrop picture, through the
+    // sensor's gain like the shaded pixels, and edge pixels a blend; the rest swap RGBA to BGR.
     const cv::Mat* picture = frame.background_image ? &r.backdrop.Covering(*frame.background_image, k.width, k.height) : nullptr;
     if (linear) {
         color_bgr.create(k.height, k.width, CV_32FC3);
@@ -847,8 +960,7 @@ void Rasterizer::Shade(const scene::FrameDescription& frame, const std::vector<c
         for (int c = 0; c < 3; ++c) {
             for (int v = 0; v < 256; ++v) picture_linear[c][v] = scene::SrgbToLinear(v / 255.0f) * gain[2 - c];
         }
-        ComposeBackground(rgba, depth_m, picture, picture_linear, cv::Vec3f(bg.z(), bg.y(), bg.x()),
-                          frame.environment.has_value(), color_bgr);
+        ComposeBackground(rgba, picture, picture_linear, cv::Vec3f(bg.z(), bg.y(), bg.x()), color_bgr);
         return;
     }
     color_bgr.create(k.height, k.width, CV_8UC3);
@@ -859,7 +971,7 @@ void Rasterizer::Shade(const scene::FrameDescription& frame, const std::vector<c
     for (int c = 0; c < 3; ++c) {
         for (int v = 0; v < 256; ++v) picture_gain[c][v] = gain[2 - c] == 1 ? v : to_srgb8(scene::SrgbToLinear(v / 255.0f) * gain[2 - c]);
     }
-    ComposeBackground(rgba, depth_m, picture, picture_gain, sky, frame.environment.has_value(), color_bgr);
+    ComposeBackground(rgba, picture, picture_gain, sky, color_bgr);
 }
 
 }  // namespace berrysynth::renderer

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <span>
@@ -97,8 +98,27 @@ struct Job {
     cv::Mat* normals = nullptr;
     std::vector<Eigen::Matrix3f> camera_from_object;  // per instance, for the normals
     std::vector<ShadowedLight> lights;
+    cv::Mat* occlusion = nullptr;  // the ambient occlusion mask, with frame->quality.occlusion_rays
     std::atomic<int> next_band{0};  // of kBand rows
 };
+
+// Ray k of `rays` from the surface at pixel (x, y) with unit normal n: cosine-weighted about n,
+// stratified in the polar term, the pattern turned per pixel by a hash of its coordinates (the
+// same on any thread, so frames are byte-identical) for FilterOcclusion to average.
+Eigen::Vector3f OcclusionRay(int x, int y, int k, int rays, const Eigen::Vector3f& n) {
+    uint32_t h = static_cast<uint32_t>(x) * 0x8da6b343u ^ static_cast<uint32_t>(y) * 0xd8163841u;
+    h = (h ^ (h >> 15)) * 0x2c1b3c6du;
+    h ^= h >> 12;
+    const float jitter = static_cast<float>(h & 0xFFFF) / 65536.0f, turn = static_cast<float>(h >> 16) / 65536.0f;
+    const float u1 = (static_cast<float>(k) + jitter) / static_cast<float>(rays);
+    const float phi = 2.0f * 3.14159265f * (turn + 0.618034f * static_cast<float>(k));
+    const float r = std::sqrt(u1);
+    // An orthonormal frame about n (Duff et al. 2017).
+    const float s = std::copysign(1.0f, n.z());
+    const float a = -1.0f / (s + n.z()), b = n.x() * n.y() * a;
+    const Eigen::Vector3f t1(1.0f + s * n.x() * n.x() * a, s * b, -s * n.x()), t2(b, s + n.y() * n.y() * a, -n.y());
+    return r * std::cos(phi) * t1 + r * std::sin(phi) * t2 + std::sqrt(std::max(0.0f, 1.0f - u1)) * n;
+}
 
 // The interpolated vertex normal at lane i's hit, in camera coordinates, facing the ray's origin
 // (leaves are seen from both sides).
@@ -111,6 +131,43 @@ cv::Vec3f ShadingNormal(const Job& job, const RTCRayHit16& rh, int i) {
     if (n.dot(Eigen::Vector3f(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i])) > 0) n = -n;
     n.normalize();
     return {n.x(), n.y(), n.z()};
+}
+
+// The ambient occlusion of a packet's hits (Job::occlusion).
+void CastOcclusion(RTCScene top, const Job& job, const RTCRayHit16& rh, const int (&hit)[16],
+                   const Eigen::Vector3f (&surface)[16], int tx, int ty, const int (&valid)[16]) {
+    const int rays = job.frame->quality.occlusion_rays;
+    const float radius = static_cast<float>(job.frame->quality.occlusion_radius_m);
+    bool any_hit = false;
+    Eigen::Vector3f normal[16];
+    int open[16] = {};
+    for (int i = 0; i < 16; ++i) {
+        if (!hit[i]) continue;
+        any_hit = true;
+        const cv::Vec3f n = ShadingNormal(job, rh, i);
+        normal[i] = Eigen::Vector3f(n[0], n[1], n[2]);
+        // A mesh's zero vertex normals (degenerate corners) interpolate to none: face the camera.
+        if (!normal[i].allFinite()) normal[i] = -Eigen::Vector3f(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]).normalized();
+    }
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    alignas(64) RTCRay16 ray;
+    alignas(64) int active[16];
+    for (int k = 0; any_hit && k < rays; ++k) {
+        for (int i = 0; i < 16; ++i) {
+            active[i] = hit[i];
+            SetRay(ray, i, surface[i], hit[i] ? OcclusionRay(tx + i % kTileW, ty + i / kTileW, k, rays, normal[i]) : Eigen::Vector3f::UnitZ(), radius, ~0u);
+            // Off the surface it leaves, by the depth's float resolution and then some.
+            if (hit[i]) ray.tnear[i] = 2e-4f * std::max(rh.ray.tfar[i], 0.05f);
+        }
+        rtcOccluded16(active, top, &context, &ray);
+        for (int i = 0; i < 16; ++i) open[i] += hit[i] && ray.tfar[i] >= 0;
+    }
+    for (int i = 0; i < 16; ++i) {
+        if (!valid[i]) continue;
+        job.occlusion->at<uint8_t>(ty + i / kTileW, tx + i % kTileW) =
+            hit[i] ? static_cast<uint8_t>((255 * open[i] + rays / 2) / rays) : 255;
+    }
 }
 
 }  // namespace
@@ -216,8 +273,9 @@ void RayCaster::Begin(const scene::FrameDescription& frame, cv::Mat& instance_id
     job.depth_m = &depth_m;
     job.normals = normals;
     job.camera_from_object.clear();
-    if (normals) {
-        normals->create(k.height, k.width, CV_32FC3);
+    const bool occlusion = lit && frame.quality.occlusion_rays > 0;
+    if (normals) normals->create(k.height, k.width, CV_32FC3);
+    if (normals || occlusion) {
         for (const scene::Instance& inst : frame.instances) {
             job.camera_from_object.push_back((camera_from_world.linear() * inst.world_from_object.linear()).cast<float>());
         }
@@ -226,7 +284,8 @@ void RayCaster::Begin(const scene::FrameDescription& frame, cv::Mat& instance_id
     if (lit) {
         // The lights the lighting pass shades.
         const auto lights = std::span(frame.lights).first(std::min<size_t>(scene::kMaxLights, frame.lights.size()));
-        lit->resize(std::count_if(lights.begin(), lights.end(), [](const scene::Light& l) { return l.shadows; }));
+        const auto shadowed = std::count_if(lights.begin(), lights.end(), [](const scene::Light& l) { return l.shadows; });
+        lit->resize(shadowed + (occlusion ? 1 : 0));  // once: the jobs keep pointers into it
         for (const scene::Light& light : lights) {
             if (!light.shadows) continue;
             cv::Mat& mask = (*lit)[job.lights.size()];
@@ -236,6 +295,11 @@ void RayCaster::Begin(const scene::FrameDescription& frame, cv::Mat& instance_id
                                                     : Eigen::Vector3f((camera_from_world * light.position_world).cast<float>()),
                                   &mask});
         }
+    }
+    job.occlusion = nullptr;
+    if (occlusion) {
+        lit->back().create(k.height, k.width, CV_8U);
+        job.occlusion = &lit->back();
     }
     job.next_band = 0;
 }
@@ -290,6 +354,33 @@ void RayCaster::CastRows() {
                         light.mask->at<uint8_t>(ty + i / kTileW, tx + i % kTileW) = hit[i] && shadow.tfar[i] < 0 ? 0 : 255;
                     }
                 }
+                if (job.occlusion) CastOcclusion(r.top, job, rh, hit, surface, tx, ty, valid);
+            }
+        }
+    }
+}
+
+
+void FilterOcclusion(cv::Mat& occlusion, const cv::Mat& instance_ids, const cv::Mat& depth_m) {
+    BERRYSYNTH_CHECK(occlusion.type() == CV_8U && instance_ids.type() == CV_16U && depth_m.type() == CV_32F);
+    constexpr int kRadius = 2;  // 5x5
+    constexpr float kDepthTolerance = 0.05f;  // relative: the same surface, not one behind it
+    // Horizontally, then vertically: neighbours of the same instance and depth.
+    for (const auto& [dx, dy] : {std::pair(1, 0), std::pair(0, 1)}) {
+        const cv::Mat source = occlusion.clone();
+        for (int y = 0; y < source.rows; ++y) {
+            for (int x = 0; x < source.cols; ++x) {
+                const uint16_t id = instance_ids.at<uint16_t>(y, x);
+                const float z = depth_m.at<float>(y, x);
+                int sum = 0, count = 0;
+                for (int d = -kRadius; d <= kRadius; ++d) {
+                    const int u = x + d * dx, v = y + d * dy;
+                    if (u < 0 || v < 0 || u >= source.cols || v >= source.rows) continue;
+                    if (instance_ids.at<uint16_t>(v, u) != id || std::abs(depth_m.at<float>(v, u) - z) > kDepthTolerance * z) continue;
+                    sum += source.at<uint8_t>(v, u);
+                    ++count;
+                }
+                occlusion.at<uint8_t>(y, x) = static_cast<uint8_t>((sum + count / 2) / count);
             }
         }
     }

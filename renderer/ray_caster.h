@@ -31,6 +31,10 @@ public:
     // every CastRows call has returned. With `normals`, also CV_32FC3 unit shading normals in
     // camera coordinates (the mesh's vertex normals interpolated, turned to face the camera;
     // zero where nothing is hit).
+    // With `lit` and frame.quality.occlusion_rays > 0, `lit` ends with one more CV_8U mask: the
+    // fraction (255 = all) of occlusion_rays cosine-weighted rays from the pixel's surface that
+    // nothing stops within occlusion_radius_m, 255 where nothing is seen; FilterOcclusion then
+    // averages its per-pixel patterns.
     void Begin(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m, std::vector<cv::Mat>* lit,
                cv::Mat* normals = nullptr);
     void CastRows();
@@ -48,5 +52,10 @@ private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
+
+// Averages the ambient occlusion mask (RayCaster::Begin) over 5x5 pixels, separably, counting
+// only neighbours that see the same instance within 5 % of the pixel's depth, so that the
+// per-pixel ray patterns blend into up to 25 times the rays while occlusion stays on its surface.
+void FilterOcclusion(cv::Mat& occlusion, const cv::Mat& instance_ids, const cv::Mat& depth_m);
 
 }  // namespace berrysynth::renderer

@@ -114,6 +114,11 @@ Renderer::~Renderer() = default;
 RenderedFrame Renderer::Render(const scene::FrameDescription& frame, RenderedFrame reuse) {
     BERRYSYNTH_CHECK(frame.camera.width > 0 && frame.camera.height > 0);
     RenderedFrame out = HasDistortion(frame.camera) ? RenderThroughLens(frame) : RenderPinhole(frame, std::move(reuse));
+    // Defocus is the optics': before the stereo model replaces the ideal depth it needs, and
+    // before the sensor's vignetting and noise.
+    if (frame.color_sensor && frame.color_sensor->aperture_m > 0) {
+        Timed(out.times.sensor_ms, [&] { ApplyDefocus(*frame.color_sensor, frame.camera, out.depth_m, out.color_bgr); });
+    }
     if (frame.stereo_depth) Timed(out.times.sensor_ms, [&] { out.depth_m = MeasureStereoDepth(frame, out); });
     if (frame.color_sensor) {
         Timed(out.times.sensor_ms, [&] { ApplyColorSensor(*frame.color_sensor, frame.camera, frame.seed, out.color_bgr); });
@@ -225,6 +230,7 @@ RenderedFrame Renderer::DrawAndCast(const scene::FrameDescription& frame,
                         Timed(t.raster_ms, [&] { rasterizer_->DrawGeometry(frame); });
                         ray_caster_->CastRows();
                     });
+    if (frame.quality.occlusion_rays > 0) Timed(t.ray_cast_ms, [&] { FilterOcclusion(lit_.back(), out.instance_ids, out.depth_m); });
     worker_->Beside(
         [&] {
             if (labels) Timed(t.silhouettes_ms, [&] { labels(out); });
@@ -246,6 +252,7 @@ cv::Mat Renderer::MeasureStereoDepth(const scene::FrameDescription& frame, Rende
     depth_frame.camera = s.stream;
     depth_frame.world_from_camera = frame.world_from_camera * color_from_depth;
     depth_frame.stereo_depth.reset();
+    depth_frame.quality = {};  // the depth imagers see no colour
     if (s.active) {
         const cv::Mat measured = MeasureActiveStereo(depth_frame, s, frame.seed, out);
         if (s.alignment == scene::DepthAlignment::kDepth) return measured;

@@ -75,6 +75,10 @@ struct ColorSensor {
     float vignetting = 0;         // fraction of the light lost at the image corner (r^2 fall-off)
     float full_well_e = 0;        // electrons at full scale; 0: no shot or read noise
     float read_noise_e = 0;       // read noise standard deviation, electrons
+    // Defocus (thin lens): the entrance pupil's diameter (focal length / f-number; 0: a pinhole,
+    // all in focus) and the distance in focus, along the optical axis.
+    float aperture_m = 0;
+    float focus_distance_m = 0.3f;
 };
 
 // The stereo depth model's settings that a spec may draw per frame (sensor.stereo; their
@@ -180,6 +184,7 @@ struct FrameDescription {
     Eigen::Vector3f ambient_ground{0, 0, 0};
     std::vector<Light> lights;  // the renderer lights and shadows the first kMaxLights
     std::optional<ColorSensor> color_sensor;  // absent: the shaded colour as it is
+    RenderQuality quality;
     std::vector<Instance> instances;
     // Set when the depth goes through the RealSense stereo model (sensor.depth_noise): the depth
     // is then measured from the depth imager's pose, world_from_camera * ColorFromDepth().

@@ -145,6 +145,8 @@ ColorSensor SampleColorSensor(const ColorSensorSpec& c, FrameDraw& draw) {
     s.vignetting = static_cast<float>(draw(c.vignetting, "sensor.color.vignetting"));
     s.full_well_e = static_cast<float>(draw(c.full_well_e, "sensor.color.full_well_e"));
     s.read_noise_e = static_cast<float>(draw(c.read_noise_e, "sensor.color.read_noise_e"));
+    s.aperture_m = static_cast<float>(draw(c.aperture_mm, "sensor.color.aperture_mm") / 1000);
+    s.focus_distance_m = static_cast<float>(draw(c.focus_distance_m, "sensor.color.focus_distance_m"));
     return s;
 }
 
@@ -491,6 +493,7 @@ void SampleLook(const SceneSpec& spec, FrameDescription& f) {
     Rng look_rng(SplitMix64(f.seed ^ kLookSalt));
     FrameDraw look{look_rng, f.draws};
     if (spec.sensor.color) f.color_sensor = SampleColorSensor(*spec.sensor.color, look);
+    f.quality = spec.render;
     if (!spec.background.images.empty()) f.background_image = SampleBackdrop(spec.background, look, f);
 }
 

@@ -271,6 +271,7 @@ struct ColorSensorSpec {
     Scalar exposure_ev;      // gain 2^ev
     Scalar white_balance_k;  // the illuminant the camera corrects for
     Scalar vignetting, full_well_e, read_noise_e;
+    Scalar aperture_mm, focus_distance_m;
     FileLoc loc;
 };
 
@@ -307,6 +308,18 @@ struct OutputSpec {
     FileLoc ir_images_loc;
 };
 
+// How the colour image is rendered (the spec's `render`); the labels, depth and instance maps are the
+// ray cast's at pixel centres whatever these are.
+struct RenderQuality {
+    // Samples along each side of a pixel: 1, 2 (2x2: 4x multisampling) or 4 (4x4: 4x
+    // multisampling at twice the resolution), averaged in linear light (renderer/rasterizer.h).
+    int antialias = 1;
+    // Ambient occlusion rays per pixel (0: none), cosine-weighted about the surface normal, each
+    // reaching occlusion_radius_m (renderer/ray_caster.h).
+    int occlusion_rays = 0;
+    double occlusion_radius_m = 0.1;
+};
+
 struct SceneSpec {
     std::filesystem::path file;  // the spec's own path
     uint64_t seed{};
@@ -319,6 +332,7 @@ struct SceneSpec {
     std::vector<FoliageSpec> foliage;
     SensorSpec sensor;
     OutputSpec output;
+    RenderQuality render;
     std::string source_yaml;  // the spec's text with includes resolved, for ResolvedSpecYaml
 };
 

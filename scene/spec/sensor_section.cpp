@@ -1,4 +1,4 @@
-// `sensor` (depth model, depth alignment, the colour camera's response) and `output`.
+// `sensor` (depth model, depth alignment, the colour camera's response), `output` and `render`.
 #include <algorithm>
 #include <iterator>
 
@@ -17,6 +17,8 @@ ColorSensorSpec ReadColorSensor(const SpecReader& r, const YAML::Node& node) {
     c.vignetting = m.Distribution("vignetting");
     c.full_well_e = m.Distribution("full_well_e");
     c.read_noise_e = m.Distribution("read_noise_e");
+    c.aperture_mm = m.Distribution("aperture_mm");
+    c.focus_distance_m = m.Distribution("focus_distance_m");
     if (c.read_noise_e.Highest() > 0 && c.full_well_e.Lowest() <= 0) {
         r.Fail(m.Given("read_noise_e"),
                "sensor.color.read_noise_e needs full_well_e above 0 in every frame (the noise is "
@@ -69,6 +71,21 @@ OutputSpec ReadOutput(const SpecReader& r, const YAML::Node& node) {
     o.ir_images = m.Bool("ir_images");
     if (const YAML::Node given = m.Given("ir_images")) o.ir_images_loc = r.Loc(given);
     return o;
+}
+
+RenderQuality ReadRender(const SpecReader& r, const YAML::Node& node) {
+    const SpecMap m(r, node, "render");
+    RenderQuality s;
+    s.antialias = static_cast<int>(m.Integer("antialias"));
+    if (s.antialias == 3) {
+        r.Fail(m.Given("antialias"),
+               "render.antialias must be 1, 2 or 4: samples along each side of a pixel (2: 2x2)");
+    }
+    const YAML::Node occlusion_node = m.Given("ambient_occlusion");  // SpecMap keeps a reference
+    const SpecMap occlusion(r, occlusion_node, "render.ambient_occlusion");
+    s.occlusion_rays = static_cast<int>(occlusion.Integer("rays"));
+    s.occlusion_radius_m = occlusion.Number("radius_m");
+    return s;
 }
 
 }  // namespace berrysynth::scene

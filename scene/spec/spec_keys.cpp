@@ -30,6 +30,7 @@ constexpr Key kSpecKeys[] = {
     {"", "foliage", kList},
     {"", "sensor", kMap},
     {"", "output", kMap},
+    {"", "render", kMap},
 
     {"camera", "intrinsics", kMap},
     {"camera", "preset", kMap},
@@ -137,7 +138,13 @@ constexpr Key kSpecKeys[] = {
     {"sensor.stereo", "lr_agree_threshold", kScalar, {1, 128}, "1"},
     {"sensor.stereo", "invalid_band", kBool, {}, "true"},
     {"sensor.stereo", "occlusion", kBool, {}, "true"},
+    {"render", "antialias", kInteger, {1, 4}, "1"},  // 1, 2 or 4
+    {"render", "ambient_occlusion", kMap},
+    {"render.ambient_occlusion", "rays", kInteger, {0, 64}, "0"},
+    {"render.ambient_occlusion", "radius_m", kNumber, {0.001, 10}, "0.1"},
     {"sensor.color", "exposure_ev", kScalar, {-10, 10}, "0"},
+    {"sensor.color", "aperture_mm", kScalar, {0, 100}, "0"},
+    {"sensor.color", "focus_distance_m", kScalar, {0.01, 1000}, "0.3"},
     {"sensor.color", "white_balance_k", kScalar, kTemperature, "6500"},
     {"sensor.color", "vignetting", kScalar, kFraction, "0"},
     {"sensor.color", "full_well_e", kScalar, {0, 1e7}, "0"},

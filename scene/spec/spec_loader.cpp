@@ -141,6 +141,7 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
                 "output.ir_images needs sensor.depth_noise: active_stereo in every frame (only "
                 "active stereo renders the IR pair, and ir_left/ holds one image per frame)");
     }
+    if (own("render")) spec.render = ReadRender(r, top.Given("render"));
     spec.source_yaml = resolved.c_str();
     return spec;
 }

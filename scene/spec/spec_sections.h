@@ -21,6 +21,7 @@ EnvironmentSpec ReadEnvironment(const SpecReader& r, const SpecMap& ambient);
 // sensor_section.cpp
 SensorSpec ReadSensor(const SpecReader& r, const YAML::Node& node);
 OutputSpec ReadOutput(const SpecReader& r, const YAML::Node& node);
+RenderQuality ReadRender(const SpecReader& r, const YAML::Node& node);
 // fruit_section.cpp and foliage_section.cpp
 std::vector<FruitSpec> ReadFruit(const SpecReader& r, const YAML::Node& list);
 std::vector<FoliageSpec> ReadFoliage(const SpecReader& r, const YAML::Node& list);

@@ -1,0 +1,158 @@
+// The colour image's quality settings (scene::RenderQuality) and defocus: anti-aliasing blends
+// silhouette pixels while the labels stay the ray cast's; ambient occlusion darkens what is
+// covered and leaves the open alone, its cheap estimate near the many-ray reference; defocus
+// blurs what is out of focus and keeps what is in focus sharp.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "renderer/renderer.h"
+#include "scene/color.h"
+#include "tests/renderer/test_scenes.h"
+
+namespace berrysynth::renderer {
+namespace {
+
+using testing::AxisFrame;
+using testing::SphereAsset;
+
+// A square facing the camera (normal -Z) at z = 0 in its own frame, grey.
+std::shared_ptr<const scene::Asset> Square(double half_size_m, uint32_t id, float grey) {
+    scene::Asset a;
+    a.id = id;
+    a.name = "test:square";
+    const float h = static_cast<float>(half_size_m);
+    a.mesh.positions = {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}};
+    a.mesh.normals.assign(4, Eigen::Vector3f(0, 0, -1));
+    a.mesh.colors.assign(4, Eigen::Vector3f(grey, grey, grey));
+    a.mesh.triangles = {{0, 2, 1}, {0, 3, 2}};
+    return std::make_shared<const scene::Asset>(std::move(a));
+}
+
+scene::Instance At(std::shared_ptr<const scene::Asset> asset, const Eigen::Vector3d& p, uint16_t id,
+                   scene::Category category = scene::Category::kOther) {
+    scene::Instance inst;
+    inst.asset = std::move(asset);
+    inst.world_from_object.translation() = p;
+    inst.instance_id = id;
+    inst.category = category;
+    return inst;
+}
+
+// A white square whose left edge runs through the middle of a pixel column, on a black sky,
+// lit only by a uniform ambient term.
+scene::FrameDescription EdgeFrame() {
+    scene::FrameDescription frame = AxisFrame(81, 61, 100);
+    frame.background = {0, 0, 0};
+    frame.ambient_sky = frame.ambient_ground = {1, 1, 1};
+    frame.lights.clear();
+    // At z = 1 a pixel is 1 cm; the square's left edge at x = 0.06 m runs through pixel 46's centre.
+    frame.instances.push_back(At(Square(0.25, 1, 1.0f), {0.31, 0, 1}, 1));
+    return frame;
+}
+
+TEST(QualityTest, AntialiasingBlendsTheSilhouetteAndLeavesTheLabelsAsTheRayCastSees) {
+    Renderer renderer(2);
+    scene::FrameDescription frame = EdgeFrame();
+    const RenderedFrame hard = renderer.Render(frame);
+    const int row = 30;
+    // Without anti-aliasing every pixel is sky or square.
+    for (int x = 0; x < 81; ++x) {
+        const int v = hard.color_bgr.at<cv::Vec3b>(row, x)[1];
+        EXPECT_TRUE(v == 0 || v == 255) << x << ": " << v;
+    }
+    for (const int antialias : {2, 4}) {
+        frame.quality.antialias = antialias;
+        const RenderedFrame soft = renderer.Render(frame);
+        EXPECT_EQ(cv::norm(soft.instance_ids != hard.instance_ids, cv::NORM_L1), 0) << antialias;
+        EXPECT_EQ(cv::norm(soft.depth_m, hard.depth_m, cv::NORM_INF), 0) << antialias;
+        EXPECT_TRUE(soft.raster_depth_m.empty());
+        // Inside and outside the square as before; the column the edge halves is grey, about
+        // half the light (in linear light: sRGB 188 is 0.5).
+        EXPECT_EQ(soft.color_bgr.at<cv::Vec3b>(row, 40)[1], 0) << antialias;
+        EXPECT_EQ(soft.color_bgr.at<cv::Vec3b>(row, 60)[1], 255) << antialias;
+        const int edge = soft.color_bgr.at<cv::Vec3b>(row, 46)[1];
+        const double covered = scene::SrgbToLinear(static_cast<float>(edge) / 255.0f);
+        EXPECT_NEAR(covered, 0.5, 0.26) << antialias << ": edge pixel " << edge;
+        int partial = 0;
+        for (int x = 0; x < 81; ++x) {
+            const int v = soft.color_bgr.at<cv::Vec3b>(row, x)[1];
+            partial += v > 0 && v < 255;
+        }
+        EXPECT_EQ(partial, 1) << antialias << ": one column straddles the vertical edge";
+    }
+}
+
+// A berry-sized ball 2 cm above a floor, lit by ambient light alone: with ambient occlusion the
+// floor under the ball darkens and the floor far from it does not; the ball's cheap estimate
+// (4 rays and the filter) lies near 64 unfiltered rays'.
+TEST(QualityTest, AmbientOcclusionDarkensTheCoveredFloorAndNotTheOpen) {
+    Renderer renderer(2);
+    scene::FrameDescription frame = AxisFrame(161, 121, 150);
+    frame.background = {0, 0, 0};
+    frame.ambient_sky = frame.ambient_ground = {0.6f, 0.6f, 0.6f};
+    frame.lights.clear();
+    // The camera looks along +Z at a floor facing it at z = 0.5 (the floor's "up" is -Z), a ball
+    // of radius 3 cm 2 cm in front of it, seen off its centre so that the floor beside it shows.
+    frame.instances.push_back(At(Square(0.5, 2, 0.5f), {0, 0, 0.5}, 2, scene::Category::kGround));
+    frame.instances.push_back(At(SphereAsset(0.03, 24, 32, 1), {0.06, 0, 0.45}, 1));
+    const RenderedFrame open = renderer.Render(frame);
+    frame.quality.occlusion_rays = 4;
+    const RenderedFrame cheap = renderer.Render(frame);
+    frame.quality.occlusion_rays = 64;
+    const RenderedFrame reference = renderer.Render(frame);
+    const auto grey = [](const RenderedFrame& r, int x, int y) { return static_cast<int>(r.color_bgr.at<cv::Vec3b>(y, x)[1]); };
+    // The floor just beside the ball's silhouette (x 90-110), and far from it.
+    const int near_x = 88, far_x = 5, y = 60;
+    ASSERT_EQ(open.instance_ids.at<uint16_t>(y, near_x), 2);
+    EXPECT_LT(grey(cheap, near_x, y), grey(open, near_x, y) - 5) << "the floor beside the ball";
+    EXPECT_NEAR(grey(cheap, far_x, y), grey(open, far_x, y), 1) << "the open floor";
+    EXPECT_LE(grey(reference, near_x, y), grey(open, near_x, y) - 5);
+    // The cheap estimate against the reference, over the whole image.
+    cv::Mat difference;
+    cv::absdiff(cheap.color_bgr, reference.color_bgr, difference);
+    const double mean_error = cv::mean(difference)[1];
+    EXPECT_LT(mean_error, 2.0) << "mean |4 rays filtered - 64 rays| in 8-bit sRGB";
+    const cv::Mat ball = open.instance_ids == 1;
+    EXPECT_LT(cv::mean(cheap.color_bgr, ball)[1], cv::mean(open.color_bgr, ball)[1]) << "the ball's underside faces the floor";
+    EXPECT_EQ(cv::norm(cheap.instance_ids != open.instance_ids, cv::NORM_L1), 0);
+}
+
+// A bright square in focus at 0.3 m in front of a striped wall at 1.2 m: with an aperture the
+// stripes blur and the square's edge stays sharp.
+TEST(QualityTest, DefocusBlursWhatIsOutOfFocusAndKeepsTheFocusSharp) {
+    Renderer renderer(2);
+    scene::FrameDescription frame = AxisFrame(161, 121, 200);
+    frame.background = {0, 0, 0};
+    frame.ambient_sky = frame.ambient_ground = {1, 1, 1};
+    frame.lights.clear();
+    for (int i = 0; i < 12; ++i) {
+        frame.instances.push_back(At(Square(0.025, 10 + i, i % 2 ? 0.9f : 0.05f), {-0.55 + 0.05 * i, 0, 1.2}, static_cast<uint16_t>(10 + i)));
+    }
+    frame.instances.push_back(At(Square(0.03, 2, 1.0f), {0.06, 0.0, 0.3}, 2));
+    frame.color_sensor = scene::ColorSensor{};
+    const RenderedFrame sharp = renderer.Render(frame);
+    // The wall's discs: radius 200 * 0.04 * |1/0.3 - 1/1.2| / 2 = 10 px; the square's: none.
+    frame.color_sensor->aperture_m = 0.04f;
+    frame.color_sensor->focus_distance_m = 0.3f;
+    const RenderedFrame blurred = renderer.Render(frame);
+    const auto contrast = [](const RenderedFrame& r, int x0, int x1, int y) {
+        int lo = 255, hi = 0;
+        for (int x = x0; x < x1; ++x) {
+            lo = std::min<int>(lo, r.color_bgr.at<cv::Vec3b>(y, x)[1]);
+            hi = std::max<int>(hi, r.color_bgr.at<cv::Vec3b>(y, x)[1]);
+        }
+        return hi - lo;
+    };
+    // The stripes (8 px wide at 1.2 m, pixels 4-84) on the left, far from the square (100-140).
+    const int y = 60;
+    EXPECT_GT(contrast(sharp, 20, 70, y), 150);
+    EXPECT_LT(contrast(blurred, 20, 70, y), contrast(sharp, 20, 70, y) / 2);
+    for (const int x : {98, 102, 120, 138, 142}) {
+        EXPECT_NEAR(blurred.color_bgr.at<cv::Vec3b>(y, x)[1], sharp.color_bgr.at<cv::Vec3b>(y, x)[1], 2) << "at the square's edge, x = " << x;
+    }
+    EXPECT_EQ(cv::norm(sharp.instance_ids != blurred.instance_ids, cv::NORM_L1), 0);
+}
+
+}  // namespace
+}  // namespace berrysynth::renderer
