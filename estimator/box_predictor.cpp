@@ -71,7 +71,6 @@ std::vector<BoxPrediction> PredictBoxes(const OrientationModel& model, const cv:
                                         const std::vector<Detection>& detections,
                                         const scene::CameraIntrinsics& camera) {
     const ModelConfig& config = model.config();
-    const bool rgbd = config.modality == Modality::kRgbd;
     SampleSet set;
     set.config = config;
     set.pixels.resize(detections.size() * set.FloatsPerSample());
@@ -83,20 +82,12 @@ std::vector<BoxPrediction> PredictBoxes(const OrientationModel& model, const cv:
             ThrowBadInput("detection " + std::to_string(i) + ": its box lies outside the " +
                           std::to_string(bgr8.cols) + "x" + std::to_string(bgr8.rows) + " image");
         }
-        const CropWindow window = SquareCropWindow(d.bbox, config.crop.margin);
-        const std::array<int, 4> box = {static_cast<int>(std::lround(d.bbox[0])),
-                                        static_cast<int>(std::lround(d.bbox[1])),
-                                        std::max(1, static_cast<int>(std::lround(d.bbox[2]))),
-                                        std::max(1, static_cast<int>(std::lround(d.bbox[3])))};
         BoxPrediction p;
         p.detection = d;
-        std::optional<double> reference;
-        if (rgbd) reference = MedianReferenceDepthM(depth_m, nullptr, 0, box);
-        p.depth_reference = reference.has_value();
-        CropToChw(MakeCrop(bgr8, depth_m, reference, window, config),
-                  set.pixels.data() + i * set.FloatsPerSample());
         Sample s;
-        if (config.ray_frame) s.ray_from_camera = RayFromCamera(camera, window.Centre());
+        p.depth_reference = CropBox(bgr8, depth_m, nullptr, 0, d.bbox, camera, config, s,
+                                    set.pixels.data() + i * set.FloatsPerSample())
+                                .depth_reference;
         set.samples.push_back(s);
         out.push_back(p);
     }

@@ -9,8 +9,8 @@
 // Channels, in this order, HWC float (CV_32FC3 or CV_32FC4):
 //   B, G, R: (sRGB / 255 - 0.5) / 0.25
 //   D (rgbd): (depth_m - reference_m) / depth_scale_m clamped to +-depth_clamp, 0 where the
-//             depth is invalid (0 in the PNG) or no reference exists. The reference is the
-//             fruit's median visible depth (MedianReferenceDepthM).
+//             depth is invalid (0 in the PNG) or no reference exists. The reference is a
+//             median depth of the fruit (MedianReferenceDepthM; sample_set.h CropBox says which).
 #pragma once
 
 #include <Eigen/Core>
@@ -42,9 +42,9 @@ CropWindow SquareCropWindow(const std::array<int, 4>& bbox, double margin);
 cv::Mat DepthToMetres(const cv::Mat& depth_u16, double depth_unit_m);
 
 // The fruit's median visible depth: the median of valid depth_m over the pixels of `instances`
-// equal to `instance_id` inside the box. Without an instance image (a detector's box at predict
-// time) it is the median of the valid depth in the box's central half, which is the berry for an
-// unoccluded convex fruit. nullopt when no pixel qualifies.
+// equal to `instance_id` inside the box (training). Without an instance image (a box alone, as
+// predict and eval have it) it is the median of the valid depth in the box's central half, which
+// is the berry for an unoccluded convex fruit. nullopt when no pixel qualifies.
 std::optional<double> MedianReferenceDepthM(const cv::Mat& depth_m, const cv::Mat* instances,
                                             int instance_id, const std::array<int, 4>& bbox);
 

@@ -77,13 +77,26 @@ SpeedReport MeasureSpeed(const OrientationModel& model, const SampleSet& set, in
     return r;
 }
 
+namespace {
+
+std::vector<double> ErrorsDeg(const SampleSet& set, const std::vector<Eigen::Vector3d>& predicted) {
+    std::vector<double> out;
+    for (size_t i = 0; i < set.samples.size(); ++i)
+        out.push_back(AngularErrorDeg(predicted[i], set.samples[i].stem_to_tip));
+    return out;
+}
+
+}  // namespace
+
+std::vector<double> ErrorsDeg(const OrientationModel& model, const SampleSet& set) {
+    return ErrorsDeg(set, model.Predict(set));
+}
+
 Evaluation Evaluate(const OrientationModel& model, const SampleSet& set, int threads) {
     Evaluation e;
     SetTorchThreads(threads);
     e.predicted = model.Predict(set);
-    for (size_t i = 0; i < set.samples.size(); ++i) {
-        e.errors_deg.push_back(AngularErrorDeg(e.predicted[i], set.samples[i].stem_to_tip));
-    }
+    e.errors_deg = ErrorsDeg(set, e.predicted);
     e.summary = Summarise(e.errors_deg);
     const Coverage& coverage = model.info().coverage;
     std::vector<double> uncovered, covered;
@@ -101,6 +114,21 @@ Evaluation Evaluate(const OrientationModel& model, const SampleSet& set, int thr
     for (size_t b = 0; b < by_visibility.size(); ++b) e.by_visibility[b] = Summarise(by_visibility[b]);
     if (!set.samples.empty()) e.speed = MeasureSpeed(model, set, threads);
     return e;
+}
+
+std::vector<JitteredError> EvaluateJittered(const OrientationModel& model,
+                                            const fs::path& dataset_dir, const BoxOptions& boxes,
+                                            const std::vector<double>& fractions,
+                                            int load_threads) {
+    std::vector<JitteredError> out;
+    for (double fraction : fractions) {
+        BoxOptions jittered = boxes;
+        jittered.jitter = fraction;
+        const SampleSet set = LoadSampleSet(dataset_dir, model.config(), model.info().filter,
+                                            jittered, load_threads);
+        out.push_back({fraction, boxes.jitter_seed, Summarise(ErrorsDeg(model, set))});
+    }
+    return out;
 }
 
 void WriteEvaluation(const fs::path& dir, const OrientationModel& model, const SampleSet& set,
@@ -130,6 +158,19 @@ void WriteEvaluation(const fs::path& dir, const OrientationModel& model, const S
         bin["visib_fract"] = {kVisibilityEdges[b], kVisibilityEdges[b + 1]};
         by_visibility.push_back(bin);
     }
+    json jittered = json::array();
+    for (const JitteredError& j : evaluation.jittered) {
+        json level = part(j.summary);
+        if (j.summary.n > 0) {
+            level["p90_deg"] = j.summary.p90_deg;
+            level["acc_10deg"] = j.summary.acc_10deg;
+            level["acc_20deg"] = j.summary.acc_20deg;
+        }
+        level["jitter"] = j.jitter;
+        level["seed"] = j.seed;
+        jittered.push_back(level);
+    }
+    const LoadStats& load = evaluation.load;
     const json metrics = {
         {"n", s.n},
         {"mean_deg", s.mean_deg},
@@ -140,6 +181,11 @@ void WriteEvaluation(const fs::path& dir, const OrientationModel& model, const S
         {"uncovered", part(evaluation.uncovered)},
         {"covered", part(evaluation.covered)},
         {"by_visib_fract", by_visibility},
+        {"depth_reference", DepthReferenceName(evaluation.depth_reference)},
+        {"box_jitter", jittered},
+        {"fruit", load.fruit},
+        {"dropped_visib_fract", load.dropped_visibility},
+        {"dropped_area", load.dropped_area},
         {"ms_per_sample_batch1", evaluation.speed.ms_per_sample_batch1},
         {"samples_per_s_batch64", evaluation.speed.samples_per_s_batch64},
         {"threads_batch1", evaluation.speed.threads_batch1},

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <vector>
 
@@ -29,6 +30,13 @@ SpeedReport MeasureSpeed(const OrientationModel& model, const SampleSet& set, in
 // visib_fract bins of Evaluation::by_visibility: [0, 0.5), [0.5, 0.7), [0.7, 0.9), [0.9, 1].
 inline constexpr std::array<double, 5> kVisibilityEdges{0, 0.5, 0.7, 0.9, 1};
 
+// The error through the deployment path with the set's boxes jittered (JitterBox).
+struct JitteredError {
+    double jitter = 0;
+    uint64_t seed = 0;
+    ErrorSummary summary;
+};
+
 struct Evaluation {
     std::vector<Eigen::Vector3d> predicted;  // camera frame, unit, one per sample
     std::vector<double> errors_deg;
@@ -39,9 +47,25 @@ struct Evaluation {
     // By the fruit's visib_fract, in the bins of kVisibilityEdges (occlusion by leaves).
     std::array<ErrorSummary, kVisibilityEdges.size() - 1> by_visibility;
     SpeedReport speed;
+    // What the caller read the set with, for metrics.json: the fruit the model's filter dropped,
+    // the depth reference, and the error with jittered boxes.
+    LoadStats load;
+    DepthReference depth_reference = DepthReference::kBox;
+    std::vector<JitteredError> jittered;
 };
 
+// The angular error of each sample's prediction.
+std::vector<double> ErrorsDeg(const OrientationModel& model, const SampleSet& set);
+
 Evaluation Evaluate(const OrientationModel& model, const SampleSet& set, int threads);
+
+// The error with the dataset's boxes jittered by each fraction, `boxes` otherwise kept: the
+// dataset is read again for each (`load_threads` decode), with the model's crop and filter.
+std::vector<JitteredError> EvaluateJittered(const OrientationModel& model,
+                                            const std::filesystem::path& dataset_dir,
+                                            const BoxOptions& boxes,
+                                            const std::vector<double>& fractions,
+                                            int load_threads);
 
 // DIR/predictions.json, DIR/metrics.json, DIR/error_histogram.png, DIR/error_map.png,
 // DIR/best_worst.png. Creates DIR; throws Error (I/O) when a file cannot be written.

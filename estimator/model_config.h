@@ -19,7 +19,7 @@ struct CropConfig {
     // is a square of side max(w, h) * (1 + 2 * margin) centred on the box.
     double margin = 0.15;
     // The depth channel is (depth - reference) / depth_scale_m, clamped to +-depth_clamp; the
-    // reference is the fruit's median visible depth, invalid pixels are 0.
+    // reference is a median depth of the fruit (crop.h), invalid pixels are 0.
     double depth_scale_m = 0.03;
     double depth_clamp = 3.0;
 };

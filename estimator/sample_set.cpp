@@ -1,6 +1,8 @@
 #include "estimator/sample_set.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
 #include "estimator/angle_metrics.h"
@@ -9,6 +11,7 @@
 #include "scene/error.h"
 #include "scene/orientation.h"
 #include "scene/parallel.h"
+#include "scene/rng.h"
 
 namespace berrysynth::estimator {
 namespace {
@@ -34,7 +37,7 @@ struct FrameSamples {
 
 FrameSamples LoadFrame(const fs::path& dir, const exporters::FrameRecord& frame,
                        const std::vector<const exporters::AnnotationRecord*>& fruit,
-                       const ModelConfig& config) {
+                       const ModelConfig& config, const BoxOptions& boxes) {
     FrameSamples out;
     if (fruit.empty()) return out;
     const bool rgbd = config.modality == Modality::kRgbd;
@@ -60,6 +63,8 @@ FrameSamples LoadFrame(const fs::path& dir, const exporters::FrameRecord& frame,
                           config.crop.input_size_px * config.crop.input_size_px;
     const size_t mask_bytes =
         static_cast<size_t>(config.crop.input_size_px) * config.crop.input_size_px;
+    const cv::Mat* mask_reference =
+        boxes.depth_reference == DepthReference::kFruitMask ? &instances : nullptr;
     out.pixels.resize(fruit.size() * floats);
     out.masks.resize(fruit.size() * mask_bytes);
     for (size_t k = 0; k < fruit.size(); ++k) {
@@ -75,15 +80,12 @@ FrameSamples LoadFrame(const fs::path& dir, const exporters::FrameRecord& frame,
         s.azimuth_deg = scene::AzimuthDeg(s.stem_to_tip);
         s.elevation_deg = scene::ElevationDeg(s.stem_to_tip);
         s.visib_fract = a.visib_fract;
-        const CropWindow window = SquareCropWindow(a.bbox, config.crop.margin);
-        if (config.ray_frame)
-            s.ray_from_camera = RayFromCamera(frame.image.camera, window.Centre());
-        const std::optional<double> reference =
-            rgbd ? MedianReferenceDepthM(depth_m, &instances, a.instance_id, a.bbox) : std::nullopt;
-        CropToChw(MakeCrop(bgr, depth_m, reference, window, config),
-                  out.pixels.data() + k * floats);
+        const std::array<double, 4> box =
+            JitterBox(a.bbox, boxes.jitter, boxes.jitter_seed, a.id);
+        const BoxCrop crop = CropBox(bgr, depth_m, mask_reference, a.instance_id, box,
+                                     frame.image.camera, config, s, out.pixels.data() + k * floats);
         const cv::Mat mask =
-            MakeMaskCrop(instances, a.instance_id, window, config.crop.input_size_px);
+            MakeMaskCrop(instances, a.instance_id, crop.window, config.crop.input_size_px);
         std::copy(mask.begin<uint8_t>(), mask.end<uint8_t>(),
                   out.masks.begin() + static_cast<std::ptrdiff_t>(k * mask_bytes));
         out.samples.push_back(s);
@@ -92,6 +94,46 @@ FrameSamples LoadFrame(const fs::path& dir, const exporters::FrameRecord& frame,
 }
 
 }  // namespace
+
+std::string DepthReferenceName(DepthReference reference) {
+    return reference == DepthReference::kBox ? "box" : "mask";
+}
+
+std::array<double, 4> JitterBox(const std::array<int, 4>& bbox, double fraction, uint64_t seed,
+                                int64_t annotation_id) {
+    BERRYSYNTH_CHECK(fraction >= 0 && fraction < 0.5);
+    std::array<double, 4> out = {static_cast<double>(bbox[0]), static_cast<double>(bbox[1]),
+                                 static_cast<double>(bbox[2]), static_cast<double>(bbox[3])};
+    if (fraction == 0) return out;
+    scene::Rng rng(scene::FrameSeed(seed, annotation_id));
+    const double left = rng.Uniform(-1, 1), right = rng.Uniform(-1, 1);
+    const double top = rng.Uniform(-1, 1), bottom = rng.Uniform(-1, 1);
+    out[0] += fraction * left * bbox[2];
+    out[2] += fraction * (right - left) * bbox[2];  // > 0: each edge moves under half the width
+    out[1] += fraction * top * bbox[3];
+    out[3] += fraction * (bottom - top) * bbox[3];
+    return out;
+}
+
+BoxCrop CropBox(const cv::Mat& bgr8, const cv::Mat& depth_m, const cv::Mat* instances,
+                int instance_id, const std::array<double, 4>& bbox,
+                const scene::CameraIntrinsics& camera, const ModelConfig& config, Sample& sample,
+                float* chw) {
+    BoxCrop out;
+    out.window = SquareCropWindow(bbox, config.crop.margin);
+    if (config.ray_frame) sample.ray_from_camera = RayFromCamera(camera, out.window.Centre());
+    std::optional<double> reference;
+    if (config.modality == Modality::kRgbd) {
+        const std::array<int, 4> pixels = {static_cast<int>(std::lround(bbox[0])),
+                                           static_cast<int>(std::lround(bbox[1])),
+                                           std::max(1, static_cast<int>(std::lround(bbox[2]))),
+                                           std::max(1, static_cast<int>(std::lround(bbox[3])))};
+        reference = MedianReferenceDepthM(depth_m, instances, instance_id, pixels);
+    }
+    out.depth_reference = reference.has_value();
+    CropToChw(MakeCrop(bgr8, depth_m, reference, out.window, config), chw);
+    return out;
+}
 
 cv::Mat SampleSet::CropImage(size_t i) const {
     const int n = config.crop.input_size_px, c = Channels();
@@ -115,7 +157,8 @@ void CropToChw(const cv::Mat& crop, float* out) {
 }
 
 SampleSet LoadSampleSet(const fs::path& dataset_dir, const ModelConfig& config,
-                        const SampleFilter& filter, int threads, LoadStats* stats) {
+                        const SampleFilter& filter, const BoxOptions& boxes, int threads,
+                        LoadStats* stats) {
     const auto start = std::chrono::steady_clock::now();
     const exporters::Dataset dataset = exporters::ReadDataset(dataset_dir);
     LoadStats local;
@@ -140,7 +183,7 @@ SampleSet LoadSampleSet(const fs::path& dataset_dir, const ModelConfig& config,
 
     std::vector<FrameSamples> per_frame(dataset.frames.size());
     scene::ParallelFor(dataset.frames.size(), threads, [&](size_t f) {
-        per_frame[f] = LoadFrame(dataset_dir, dataset.frames[f], fruit[f], config);
+        per_frame[f] = LoadFrame(dataset_dir, dataset.frames[f], fruit[f], config, boxes);
     });
 
     SampleSet set;

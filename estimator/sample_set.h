@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <optional>
+#include <string>
 #include <vector>
 
+#include "estimator/crop.h"
 #include "estimator/model_config.h"
 #include "exporters/dataset.h"
 #include "scene/camera.h"
@@ -33,6 +35,28 @@ struct Sample {
     double azimuth_deg = 0, elevation_deg = 0;  // of stem_to_tip
     double visib_fract = 1;
 };
+
+// Where the depth channel's zero comes from (crop.h MedianReferenceDepthM).
+enum class DepthReference {
+    kBox,        // the median valid depth in the box's central half: all a detector's box gives
+    kFruitMask,  // the median over the fruit's own pixels in the box (the ground-truth mask)
+};
+std::string DepthReferenceName(DepthReference reference);  // "box", "mask"
+
+// How LoadSampleSet cuts each fruit's crop from its ground truth. Training uses the defaults;
+// eval measures the deployment path: kBox, as predict has nothing else, and jittered boxes.
+struct BoxOptions {
+    DepthReference depth_reference = DepthReference::kFruitMask;
+    double jitter = 0;  // JitterBox's fraction; 0 keeps the annotation's box
+    uint64_t jitter_seed = 1;
+};
+
+// A detector's imprecision, deterministically: each edge of `bbox` ([x, y, w, h], DATASET.md)
+// moved by fraction * U(-1, 1) times the box's width (left, right edges) or height (top, bottom).
+// The four draws depend on (seed, annotation_id) alone, not on the fraction, so that a larger
+// fraction moves the same edges the same way, further. fraction is in [0, 0.5).
+std::array<double, 4> JitterBox(const std::array<int, 4>& bbox, double fraction, uint64_t seed,
+                                int64_t annotation_id);
 
 struct SampleSet {
     ModelConfig config;
@@ -66,9 +90,24 @@ struct LoadStats {
 // a missing or unreadable image. Frames are decoded on `threads` threads; the result does not
 // depend on the thread count.
 SampleSet LoadSampleSet(const std::filesystem::path& dataset_dir, const ModelConfig& config,
-                        const SampleFilter& filter, int threads, LoadStats* stats = nullptr);
+                        const SampleFilter& filter, const BoxOptions& boxes, int threads,
+                        LoadStats* stats = nullptr);
 
 // HWC crop (MakeCrop) into CHW floats.
 void CropToChw(const cv::Mat& crop, float* out);
+
+// The one path from a box to the network's input, shared by train, eval and predict: the crop of
+// SquareCropWindow(bbox) (MakeCrop) as CHW floats into `chw`, with depth relative to
+// MedianReferenceDepthM over the box rounded to whole pixels: over the fruit's own pixels when
+// `instances` is given, over the box's central half when it is null. Sets
+// sample.ray_from_camera when config.ray_frame.
+struct BoxCrop {
+    CropWindow window;
+    bool depth_reference = false;  // rgbd: a reference depth was found
+};
+BoxCrop CropBox(const cv::Mat& bgr8, const cv::Mat& depth_m, const cv::Mat* instances,
+                int instance_id, const std::array<double, 4>& bbox,
+                const scene::CameraIntrinsics& camera, const ModelConfig& config, Sample& sample,
+                float* chw);
 
 }  // namespace berrysynth::estimator

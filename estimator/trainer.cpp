@@ -3,9 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <random>
 #include <set>
+#include <sstream>
+
+#include <ATen/CPUGeneratorImpl.h>
 
 #include "estimator/network.h"
 #include "scene/error.h"
@@ -14,6 +19,8 @@ namespace berrysynth::estimator {
 namespace {
 
 namespace F = torch::nn::functional;
+namespace fs = std::filesystem;
+using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 double SecondsSince(Clock::time_point t) {
@@ -113,6 +120,11 @@ std::vector<torch::Tensor> CopyState(OrientationNet& net) {
     return state;
 }
 
+void SetLearningRate(torch::optim::Adam& optimizer, double learning_rate) {
+    for (auto& group : optimizer.param_groups())
+        static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
+}
+
 void RestoreState(OrientationNet& net, const std::vector<torch::Tensor>& state) {
     torch::NoGradGuard no_grad;
     size_t k = 0;
@@ -120,9 +132,138 @@ void RestoreState(OrientationNet& net, const std::vector<torch::Tensor>& state) 
     for (torch::Tensor& b : net->buffers()) b.copy_(state[k++]);
 }
 
+// Everything the epoch loop carries from one epoch to the next, so that a checkpoint of it
+// continues as the uninterrupted run would.
+struct LoopState {
+    int epoch = 0, best_epoch = 0, since_best = 0, since_lr = 0;
+    double learning_rate = 0;
+    double best_val_loss = std::numeric_limits<double>::infinity(), best_val_mean_deg = 0;
+    double seconds = 0;  // training time of the epochs so far, for ModelInfo::train_seconds
+    std::vector<int64_t> order;  // shuffled in place every epoch
+    std::mt19937_64 order_rng;
+    std::vector<torch::Tensor> best_state;
+};
+
+// FNV-1a over `bytes` bytes, continuing from `hash`.
+uint64_t Fnv1a(const void* data, size_t bytes, uint64_t hash) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < bytes; ++i) hash = (hash ^ p[i]) * 0x100000001b3ULL;
+    return hash;
+}
+
+// What a checkpoint must have been made with to be continued: the network, the options that
+// steer the loop, and the set (its crops, labels and ids).
+json Fingerprint(const ModelConfig& c, const TrainOptions& o, const SampleSet& set) {
+    uint64_t hash = 0xcbf29ce484222325ULL;
+    hash = Fnv1a(set.pixels.data(), set.pixels.size() * sizeof(float), hash);
+    for (const Sample& s : set.samples) {
+        hash = Fnv1a(&s.annotation_id, sizeof s.annotation_id, hash);
+        hash = Fnv1a(&s.frame_index, sizeof s.frame_index, hash);
+        hash = Fnv1a(s.stem_to_tip.data(), 3 * sizeof(double), hash);
+    }
+    const Augmentation& a = o.augmentation;
+    return {{"modality", ModalityName(c.modality)}, {"input_size", c.crop.input_size_px},
+            {"margin", c.crop.margin}, {"depth_scale_m", c.crop.depth_scale_m},
+            {"depth_clamp", c.crop.depth_clamp}, {"width", c.width},
+            {"batch_norm", c.batch_norm}, {"dropout", c.dropout}, {"ray_frame", c.ray_frame},
+            {"epochs", o.max_epochs}, {"batch_size", o.batch_size}, {"lr", o.learning_rate},
+            {"val_split", o.val_split}, {"patience", o.patience}, {"lr_patience", o.lr_patience},
+            {"seed", o.seed},
+            {"augment", a.enabled ? json{a.brightness, a.hue, a.noise, a.jitter, a.background}
+                                  : json(false)},
+            {"samples", set.samples.size()}, {"set_hash", std::to_string(hash)}};
+}
+
+void SaveCheckpoint(const fs::path& path, OrientationNet& net, torch::optim::Adam& optimizer,
+                    const LoopState& st, const json& fingerprint) {
+    const fs::path tmp = path.string() + ".tmp";
+    try {
+        torch::serialize::OutputArchive archive, net_archive, optimizer_archive;
+        net->save(net_archive);
+        archive.write("net", net_archive);
+        optimizer.save(optimizer_archive);
+        archive.write("optimizer", optimizer_archive);
+        for (size_t k = 0; k < st.best_state.size(); ++k)
+            archive.write("best_" + std::to_string(k), st.best_state[k]);
+        archive.write("torch_generator", at::detail::getDefaultCPUGenerator().get_state());
+        std::ostringstream order_rng;
+        order_rng << st.order_rng;
+        const json state = {{"fingerprint", fingerprint},
+                            {"epoch", st.epoch},
+                            {"best_epoch", st.best_epoch},
+                            {"since_best", st.since_best},
+                            {"since_lr", st.since_lr},
+                            {"learning_rate", st.learning_rate},
+                            {"best_val_loss", st.best_val_loss},
+                            {"best_val_mean_deg", st.best_val_mean_deg},
+                            {"seconds", st.seconds},
+                            {"order", st.order},
+                            {"order_rng", order_rng.str()}};
+        archive.write("state", c10::IValue(state.dump()));
+        archive.save_to(tmp.string());
+    } catch (const c10::Error& e) {
+        ThrowIo(path.string() + ": cannot write the checkpoint: " + e.what_without_backtrace());
+    }
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) ThrowIo(path.string() + ": cannot write the checkpoint: " + ec.message());
+}
+
+// Restores `net`, `optimizer`, torch's generator and `st` from the checkpoint at `path`.
+void LoadCheckpoint(const fs::path& path, OrientationNet& net, torch::optim::Adam& optimizer,
+                    LoopState& st, const json& fingerprint) {
+    json state;
+    try {
+        torch::serialize::InputArchive archive, net_archive, optimizer_archive;
+        archive.load_from(path.string());
+        c10::IValue text;
+        archive.read("state", text);
+        state = json::parse(text.toStringRef());
+        const json& made_with = state.at("fingerprint");
+        for (const auto& item : fingerprint.items()) {
+            const json was = made_with.contains(item.key()) ? made_with[item.key()] : json();
+            if (was != item.value()) {
+                ThrowBadInput(path.string() + ": the checkpoint was made with " + item.key() +
+                              " " + was.dump() + ", this training has " + item.value().dump() +
+                              "; resume with the same dataset and options");
+            }
+        }
+        archive.read("net", net_archive);
+        net->load(net_archive);
+        archive.read("optimizer", optimizer_archive);
+        optimizer.load(optimizer_archive);
+        for (size_t k = 0; k < st.best_state.size(); ++k)
+            archive.read("best_" + std::to_string(k), st.best_state[k]);
+        torch::Tensor generator;
+        archive.read("torch_generator", generator);
+        at::Generator torch_generator = at::detail::getDefaultCPUGenerator();  // shares it
+        torch_generator.set_state(generator);
+        st.epoch = state.at("epoch").get<int>();
+        st.best_epoch = state.at("best_epoch").get<int>();
+        st.since_best = state.at("since_best").get<int>();
+        st.since_lr = state.at("since_lr").get<int>();
+        st.learning_rate = state.at("learning_rate").get<double>();
+        st.best_val_loss = state.at("best_val_loss").get<double>();
+        st.best_val_mean_deg = state.at("best_val_mean_deg").get<double>();
+        st.seconds = state.at("seconds").get<double>();
+        st.order = state.at("order").get<std::vector<int64_t>>();
+        std::istringstream order_rng(state.at("order_rng").get<std::string>());
+        order_rng >> st.order_rng;
+        if (!order_rng) throw std::runtime_error("bad order_rng");
+    } catch (const c10::Error& e) {
+        ThrowBadInput(path.string() + ": cannot read the checkpoint: " +
+                      e.what_without_backtrace());
+    } catch (const json::exception& e) {
+        ThrowBadInput(path.string() + ": bad checkpoint state: " + e.what());
+    } catch (const std::runtime_error& e) {
+        if (dynamic_cast<const Error*>(&e)) throw;
+        ThrowBadInput(path.string() + ": bad checkpoint state: " + e.what());
+    }
+}
+
 }  // namespace
 
-void Train(OrientationModel& model, const SampleSet& set, const TrainOptions& options,
+int Train(OrientationModel& model, const SampleSet& set, const TrainOptions& options,
            const std::function<void(const EpochReport&)>& on_epoch) {
     BERRYSYNTH_CHECK(options.max_epochs >= 1 && options.batch_size >= 1 &&
                      options.learning_rate > 0);
@@ -154,24 +295,31 @@ void Train(OrientationModel& model, const SampleSet& set, const TrainOptions& op
     const torch::Tensor val_y = labels.index_select(0, val_index);
 
     torch::manual_seed(options.seed + 1);  // augmentation and dropout draws
-    double learning_rate = options.learning_rate;
-    torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(learning_rate));
-    std::mt19937_64 order_rng(options.seed + 2);
-    std::vector<int64_t> order = split.train;
-
-    std::vector<torch::Tensor> best_state = CopyState(net);
-    double best_val_loss = std::numeric_limits<double>::infinity(), best_val_mean_deg = 0;
-    int best_epoch = 0, since_best = 0, since_lr = 0, epoch = 0;
-    while (epoch < options.max_epochs && since_best < options.patience) {
-        ++epoch;
+    LoopState st;
+    st.learning_rate = options.learning_rate;
+    torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(st.learning_rate));
+    st.order_rng.seed(options.seed + 2);
+    st.order = split.train;
+    st.best_state = CopyState(net);
+    const json fingerprint =
+        options.checkpoint.empty() ? json() : Fingerprint(model.config(), options, set);
+    if (options.resume && fs::exists(options.checkpoint)) {
+        LoadCheckpoint(options.checkpoint, net, optimizer, st, fingerprint);
+        SetLearningRate(optimizer, st.learning_rate);
+    }
+    const int resumed_epochs = st.epoch;
+    const double resumed_seconds = st.seconds;
+    while (st.epoch < options.max_epochs && st.since_best < options.patience) {
+        ++st.epoch;
         const Clock::time_point epoch_start = Clock::now();
         net->train();
-        std::shuffle(order.begin(), order.end(), order_rng);
+        std::shuffle(st.order.begin(), st.order.end(), st.order_rng);
         double loss_sum = 0;
-        for (size_t b = 0; b < order.size(); b += options.batch_size) {
-            const size_t end = std::min(order.size(), b + options.batch_size);
+        for (size_t b = 0; b < st.order.size(); b += options.batch_size) {
+            const size_t end = std::min(st.order.size(), b + options.batch_size);
             const torch::Tensor index = torch::tensor(
-                std::vector<int64_t>(order.begin() + b, order.begin() + end), torch::kInt64);
+                std::vector<int64_t>(st.order.begin() + b, st.order.begin() + end),
+                torch::kInt64);
             torch::Tensor x = data.index_select(0, index);
             if (options.augmentation.enabled) {
                 x = AugmentBatch(
@@ -205,34 +353,35 @@ void Train(OrientationModel& model, const SampleSet& set, const TrainOptions& op
             val_angle_sum / static_cast<double>(split.val.size()) * 180 / std::numbers::pi;
 
         EpochReport report;
-        report.epoch = epoch;
+        report.epoch = st.epoch;
         report.max_epochs = options.max_epochs;
-        report.train_loss = loss_sum / static_cast<double>(order.size());
+        report.train_loss = loss_sum / static_cast<double>(st.order.size());
         report.val_loss = val_loss;
         report.val_mean_deg = val_mean_deg;
-        report.learning_rate = learning_rate;
-        report.train_samples_per_s = static_cast<double>(order.size()) / train_seconds;
-        if (val_loss < best_val_loss) {
-            best_val_loss = val_loss;
-            best_val_mean_deg = val_mean_deg;
-            best_epoch = epoch;
-            best_state = CopyState(net);
-            since_best = since_lr = 0;
+        report.learning_rate = st.learning_rate;
+        report.train_samples_per_s = static_cast<double>(st.order.size()) / train_seconds;
+        if (val_loss < st.best_val_loss) {
+            st.best_val_loss = val_loss;
+            st.best_val_mean_deg = val_mean_deg;
+            st.best_epoch = st.epoch;
+            st.best_state = CopyState(net);
+            st.since_best = st.since_lr = 0;
             report.best = true;
         } else {
-            ++since_best;
-            if (options.lr_patience > 0 && ++since_lr >= options.lr_patience) {
-                learning_rate /= 2;
-                for (auto& group : optimizer.param_groups()) {
-                    static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
-                }
-                since_lr = 0;
+            ++st.since_best;
+            if (options.lr_patience > 0 && ++st.since_lr >= options.lr_patience) {
+                st.learning_rate /= 2;
+                SetLearningRate(optimizer, st.learning_rate);
+                st.since_lr = 0;
             }
         }
+        st.seconds += SecondsSince(epoch_start);
+        if (!options.checkpoint.empty())
+            SaveCheckpoint(options.checkpoint, net, optimizer, st, fingerprint);
         report.seconds = SecondsSince(epoch_start);
         if (on_epoch) on_epoch(report);
     }
-    RestoreState(net, best_state);
+    RestoreState(net, st.best_state);
     net->eval();
     impl.Invalidate();
 
@@ -243,11 +392,13 @@ void Train(OrientationModel& model, const SampleSet& set, const TrainOptions& op
     info.camera = set.camera;
     info.train_samples = static_cast<int64_t>(split.train.size());
     info.val_samples = static_cast<int64_t>(split.val.size());
-    info.epochs_run = epoch;
-    info.best_epoch = best_epoch;
-    info.best_val_loss = best_val_loss;
-    info.best_val_mean_deg = best_val_mean_deg;
-    info.train_seconds = SecondsSince(start);
+    info.epochs_run = st.epoch;
+    info.best_epoch = st.best_epoch;
+    info.best_val_loss = st.best_val_loss;
+    info.best_val_mean_deg = st.best_val_mean_deg;
+    // A resumed training: the checkpointed epochs' time plus this run's.
+    info.train_seconds = resumed_seconds + SecondsSince(start);
+    return resumed_epochs;
 }
 
 }  // namespace berrysynth::estimator

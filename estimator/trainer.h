@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 
 #include "estimator/orientation_model.h"
@@ -39,6 +40,12 @@ struct TrainOptions {
     int lr_patience = 3;
     uint64_t seed = 1;
     Augmentation augmentation;
+    // Where the whole training state (weights, best weights, Adam's moments, the random
+    // streams, the epoch counters) is written after every epoch, replaced atomically; empty:
+    // nowhere. With `resume`, a checkpoint found there is continued: the epochs after it are
+    // those an uninterrupted run would have made (bit for bit with one torch thread).
+    std::filesystem::path checkpoint;
+    bool resume = false;
 };
 
 struct EpochReport {
@@ -51,8 +58,10 @@ struct EpochReport {
 
 // Trains `model` (fresh from OrientationModel(config, seed)) on `set`, reporting each epoch, and
 // leaves it with the weights of the epoch of lowest validation loss. Fills model.info().
-// A set too small to split (fewer than 2 frames with fruit) throws Error (bad input).
-void Train(OrientationModel& model, const SampleSet& set, const TrainOptions& options,
-           const std::function<void(const EpochReport&)>& on_epoch = {});
+// A set too small to split (fewer than 2 frames with fruit) throws Error (bad input); so does a
+// checkpoint to resume that another model configuration, set or option made. Returns the epochs
+// taken from the checkpoint (0: started afresh); only the later ones are reported.
+int Train(OrientationModel& model, const SampleSet& set, const TrainOptions& options,
+          const std::function<void(const EpochReport&)>& on_epoch = {});
 
 }  // namespace berrysynth::estimator

@@ -40,8 +40,10 @@ target_link_libraries(tools_tests PRIVATE opencv_imgcodecs)  # validate_breaks_t
 target_sources(tools_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli.cpp)
 add_dependencies(tools_tests berrysynth)
 berrysynth_layer_tests(estimator estimator unit berrysynth_estimator ${TORCH_LIBRARIES})
-# The estimator's smoke test renders, trains, evaluates and predicts through the real CLI.
+# The estimator's smoke test renders, trains, evaluates and predicts through the real CLI; so do
+# the deployment-path tests (eval as predict, jittered boxes, drops, train --resume).
 add_executable(estimator_smoke_tests ${CMAKE_CURRENT_SOURCE_DIR}/estimator/train_smoke.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/estimator/deploy_cli.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.cpp ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli.cpp)
 target_link_libraries(estimator_smoke_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(estimator_smoke_tests PRIVATE

@@ -17,7 +17,7 @@ Command AddTrainCommand(CLI::App& app) {
         estimator::ModelConfig config;
         estimator::TrainOptions train;
         estimator::SampleFilter filter;
-        bool no_batch_norm = false, camera_frame = false, quiet = false;
+        bool no_batch_norm = false, camera_frame = false, quiet = false, force = false;
         // One: on a shared machine two OpenMP threads collapse (reference/estimator.md: a train
         // step 211 -> 376 ms, measured here 250 -> 32 crops/s), and one is reproducible bit for
         // bit.
@@ -91,6 +91,9 @@ Command AddTrainCommand(CLI::App& app) {
            "Torch threads (2 is ~1.3x faster on an idle machine, far slower on a busy one)")
         ->check(CLI::Range(1, 64))
         ->capture_default_str();
+    sub->add_flag("--resume", args->train.resume,
+                  "Continue the training stopped at MODEL.pt.checkpoint (same dataset and options)");
+    sub->add_flag("--force", args->force, "Start over, replacing a stopped training's checkpoint");
     sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
     return {
         sub, [args] {
@@ -99,13 +102,25 @@ Command AddTrainCommand(CLI::App& app) {
                 throw CLI::ValidationError("--input-size",
                                            "must be a multiple of 32 (five 2x2 poolings)");
             }
+            if (a.train.resume && a.force) {
+                throw CLI::ValidationError("--resume", "and --force exclude each other");
+            }
+            // Written after every epoch, removed once the model is written: a stopped training
+            // leaves it, and --resume continues from it.
+            a.train.checkpoint = a.model + ".checkpoint";
+            if (std::filesystem::exists(a.train.checkpoint) && !a.train.resume && !a.force) {
+                ThrowBadInput(a.train.checkpoint.string() +
+                              ": a stopped training's checkpoint; --resume continues it, --force "
+                              "starts over");
+            }
             estimator::ConfigureRuntime(a.threads);
             a.config.modality = estimator::ParseModality(a.modality);
             a.config.batch_norm = !a.no_batch_norm;
             a.config.ray_frame = !a.camera_frame;
             estimator::LoadStats stats;
-            const estimator::SampleSet set =
-                estimator::LoadSampleSet(a.dataset, a.config, a.filter, DefaultThreads(), &stats);
+            // The annotations' boxes, depth centred on the fruit's mask (BoxOptions' defaults).
+            const estimator::SampleSet set = estimator::LoadSampleSet(
+                a.dataset, a.config, a.filter, estimator::BoxOptions{}, DefaultThreads(), &stats);
             // Even with -q: a model trained on part of a run should not pass unnoticed.
             if (stats.unfinished) {
                 std::fprintf(stderr, "%s\n",
@@ -131,7 +146,13 @@ Command AddTrainCommand(CLI::App& app) {
                              a.modality.c_str(), a.config.crop.input_size_px, a.config.width,
                              static_cast<long long>(model.ParameterCount()), a.threads);
             }
-            estimator::Train(model, set, a.train, [&](const estimator::EpochReport& r) {
+            if (a.train.resume && !a.quiet && !std::filesystem::exists(a.train.checkpoint)) {
+                std::fprintf(stderr, "berrysynth: no checkpoint at %s; starting at epoch 1\n",
+                             a.train.checkpoint.c_str());
+            }
+            const std::filesystem::path out(a.model);
+            if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+            const auto report = [&](const estimator::EpochReport& r) {
                 if (a.quiet) return;
                 std::fprintf(
                     stderr,
@@ -139,19 +160,21 @@ Command AddTrainCommand(CLI::App& app) {
                     "%4.0f samples/s  %5.1f s%s\n",
                     r.epoch, r.max_epochs, r.train_loss, r.val_loss, r.val_mean_deg,
                     r.learning_rate, r.train_samples_per_s, r.seconds, r.best ? "  *" : "");
-            });
-            const std::filesystem::path out(a.model);
-            if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+            };
+            const int resumed = estimator::Train(model, set, a.train, report);
             model.Save(out);
+            std::filesystem::remove(a.train.checkpoint);
             if (!a.quiet) {
                 const estimator::ModelInfo& info = model.info();
                 std::fprintf(
                     stderr,
                     "berrysynth: best epoch %d of %d (val mean %.1f deg), %lld train / %lld val "
-                    "crops, %.0f s; model written to %s\n",
+                    "crops, %.0f s%s; model written to %s\n",
                     info.best_epoch, info.epochs_run, info.best_val_mean_deg,
                     static_cast<long long>(info.train_samples),
-                    static_cast<long long>(info.val_samples), info.train_seconds, a.model.c_str());
+                    static_cast<long long>(info.val_samples), info.train_seconds,
+                    resumed > 0 ? (", resumed after epoch " + std::to_string(resumed)).c_str() : "",
+                    a.model.c_str());
             }
             return 0;
         }};

@@ -1,0 +1,262 @@
+// The deployment path through the real CLI (issue 23): eval cuts and centres each crop as predict
+// does from a box alone, reports jittered boxes and the fruit its filter dropped, and train
+// survives kill -9 with --resume. Small models on a few rendered frames, a few seconds each.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+#include "tests/test_paths.h"
+#include "tests/tools/cli.h"
+
+namespace berrysynth::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json ReadJson(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return json::parse(s.str());
+}
+
+std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// `frames` frames of the paper's test spec (six berries each, ideal depth).
+fs::path Render(const fs::path& dir, int frames) {
+    const fs::path data = dir / "data";
+    const CommandResult r = RunBerrysynth("render scenes/paper/test.yaml -o " + Q(data) + " -n " +
+                                          std::to_string(frames) + " -q");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return data;
+}
+
+// A small, briefly trained RGB-D model: what it predicts matters less than that it is one model.
+fs::path TinyModel(const fs::path& dir, const fs::path& data, const std::string& extra = "") {
+    const fs::path model = dir / "m.pt";
+    const CommandResult r = RunBerrysynth("train " + Q(data) + " -o " + Q(model) +
+                                          " --modality rgbd --epochs 1 --width 0.0625 "
+                                          "--input-size 32 --threads 1 -q " + extra);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return model;
+}
+
+TEST(EstimatorDeployTest, EvalAndPredictGiveTheSameVectorForTheSameBox) {
+    const fs::path dir = ScratchDir();
+    const fs::path data = Render(dir, 3);
+    const fs::path model = TinyModel(dir, data);
+    std::map<std::string, json> eval;
+    for (const std::string reference : {"box", "mask"}) {
+        const fs::path out = dir / ("eval_" + reference);
+        const CommandResult r = RunBerrysynth("eval " + Q(model) + " " + Q(data) + " -o " + Q(out) +
+                                              " --threads 1 -q --depth-reference " + reference);
+        ASSERT_EQ(r.exit_code, 0) << r.output;
+        EXPECT_EQ(ReadJson(out / "metrics.json")["depth_reference"], reference);
+        eval[reference] = ReadJson(out / "predictions.json");
+    }
+
+    // Frame 0's evaluated fruit, their annotation boxes given to predict as a detector's.
+    std::map<int64_t, json> box_of;
+    for (const json& a : ReadJson(data / "annotations.json")["annotations"])
+        box_of[a["id"].get<int64_t>()] = a["bbox"];
+    json boxes = json::array();
+    std::vector<size_t> evaluated;  // index into eval's predictions, per box
+    for (size_t i = 0; i < eval["box"].size(); ++i) {
+        if (eval["box"][i]["image_id"] != 1) continue;
+        boxes.push_back({{"bbox", box_of.at(eval["box"][i]["annotation_id"].get<int64_t>())}});
+        evaluated.push_back(i);
+    }
+    ASSERT_GE(boxes.size(), 3u);
+    std::ofstream(dir / "boxes.json") << boxes.dump();
+    const CommandResult predict = RunBerrysynth(
+        "predict " + Q(model) + " --rgb " + Q(data / "rgb/000000.png") + " --depth " +
+        Q(data / "depth/000000.png") + " --boxes " + Q(dir / "boxes.json") + " -o " +
+        Q(dir / "predicted.json"));
+    ASSERT_EQ(predict.exit_code, 0) << predict.output;
+    const json predicted = ReadJson(dir / "predicted.json");
+    ASSERT_EQ(predicted.size(), boxes.size());
+    double worst_box = 0, least_mask = 1e9;
+    for (size_t k = 0; k < predicted.size(); ++k) {
+        const auto p = predicted[k]["stem_to_tip"].get<std::array<double, 3>>();
+        const auto by_box = eval["box"][evaluated[k]]["stem_to_tip"].get<std::array<double, 3>>();
+        const auto by_mask = eval["mask"][evaluated[k]]["stem_to_tip"].get<std::array<double, 3>>();
+        double d_box = 0, d_mask = 0;
+        for (int c = 0; c < 3; ++c) {
+            d_box = std::max(d_box, std::abs(p[c] - by_box[c]));
+            d_mask = std::max(d_mask, std::abs(p[c] - by_mask[c]));
+        }
+        worst_box = std::max(worst_box, d_box);
+        least_mask = std::min(least_mask, d_mask);
+    }
+    // Equal crops; only the batches differ (one frame's boxes against the whole set in 64s).
+    EXPECT_LT(worst_box, 1e-5);
+    // The ground-truth mask's centring gives other depth, so other vectors: the comparison can
+    // tell the two apart.
+    EXPECT_GT(least_mask, 1e-4);
+}
+
+struct Drops {
+    int fruit = 0, visibility = 0, area = 0;
+};
+
+// The model's filter applied to annotations.json by hand: fruit under `min_visib` visible are
+// dropped for visibility, the remaining ones under `min_area` pixels for their area.
+Drops CountDrops(const fs::path& data, double min_visib, int64_t min_area) {
+    Drops d;
+    for (const json& a : ReadJson(data / "annotations.json")["annotations"]) {
+        if (a["category_id"] != 1) continue;
+        ++d.fruit;
+        if (a["visib_fract"].get<double>() < min_visib) {
+            ++d.visibility;
+        } else if (a["area"].get<int64_t>() < min_area) {
+            ++d.area;
+        }
+    }
+    return d;
+}
+
+TEST(EstimatorDeployTest, JitteredBoxesAreDeterministicAndDropsMatchACount) {
+    const fs::path dir = ScratchDir();
+    const fs::path data = Render(dir, 4);
+    // Thresholds inside the data, so that both filters drop some fruit: the median area of the
+    // fruit, and a visibility just above the least visible one's.
+    std::vector<double> visib;
+    std::vector<int64_t> area;
+    for (const json& a : ReadJson(data / "annotations.json")["annotations"]) {
+        if (a["category_id"] != 1) continue;
+        visib.push_back(a["visib_fract"].get<double>());
+        area.push_back(a["area"].get<int64_t>());
+    }
+    ASSERT_GE(visib.size(), 20u);
+    std::sort(visib.begin(), visib.end());
+    std::sort(area.begin(), area.end());
+    const double min_visib = std::nextafter(visib.front(), 2.0);
+    const int64_t min_area = area[area.size() / 2];
+    const Drops expected = CountDrops(data, min_visib, min_area);
+    ASSERT_GE(expected.visibility, 1);
+    ASSERT_GE(expected.area, 1);
+    std::ostringstream filter;
+    filter.precision(17);
+    filter << "--min-visib " << min_visib << " --min-area " << min_area;
+    const fs::path model = TinyModel(dir, data, filter.str());
+
+    std::vector<json> metrics;
+    std::string printout;
+    for (const std::string& run : {"a", "b", "c"}) {
+        const fs::path out = dir / ("eval_" + run);
+        const CommandResult r =
+            RunBerrysynth("eval " + Q(model) + " " + Q(data) + " -o " + Q(out) + " --threads 1" +
+                          (run == "c" ? " --jitter-seed 2" : ""));
+        ASSERT_EQ(r.exit_code, 0) << r.output;
+        metrics.push_back(ReadJson(out / "metrics.json"));
+        if (run == "a") printout = r.output;
+    }
+    const json& m = metrics[0];
+    EXPECT_EQ(m["fruit"].get<int>(), expected.fruit);
+    EXPECT_EQ(m["dropped_visib_fract"].get<int>(), expected.visibility);
+    EXPECT_EQ(m["dropped_area"].get<int>(), expected.area);
+    EXPECT_EQ(m["n"].get<int>(), expected.fruit - expected.visibility - expected.area);
+    std::ostringstream line;
+    line << "fruit " << expected.fruit << ": dropped " << expected.visibility
+         << " less visible than";
+    EXPECT_NE(printout.find(line.str()), std::string::npos) << printout;
+    EXPECT_NE(printout.find(", " + std::to_string(expected.area) + " under " +
+                            std::to_string(min_area) + " px"),
+              std::string::npos)
+        << printout;
+
+    // The default levels, 5 % and 10 %, every fruit in each; the same seed the same figures.
+    ASSERT_EQ(m["box_jitter"].size(), 2u) << m.dump(1);
+    EXPECT_EQ(m["box_jitter"][0]["jitter"], 0.05);
+    EXPECT_EQ(m["box_jitter"][1]["jitter"], 0.1);
+    for (const json& level : m["box_jitter"]) {
+        EXPECT_EQ(level["n"], m["n"]);
+        EXPECT_EQ(level["seed"], 1);
+    }
+    EXPECT_EQ(metrics[1]["box_jitter"], m["box_jitter"]);
+    // Jittered boxes give other crops than the exact ones, and another seed other jitter.
+    EXPECT_NE(m["box_jitter"][0]["mean_deg"], m["mean_deg"]);
+    EXPECT_NE(metrics[2]["box_jitter"][1]["mean_deg"], m["box_jitter"][1]["mean_deg"]);
+    EXPECT_NE(printout.find("boxes jittered by 5 %: mean"), std::string::npos) << printout;
+}
+
+// Each epoch's line without its timing (samples/s, seconds): what resumed and uninterrupted
+// runs must share.
+std::map<int, std::string> EpochLines(const std::string& log) {
+    static const std::regex line(R"(epoch +(\d+)/\d+ +(train loss .* lr \S+))");
+    std::map<int, std::string> out;
+    for (std::sregex_iterator it(log.begin(), log.end(), line), end; it != end; ++it)
+        out[std::stoi((*it)[1])] = (*it)[2];
+    return out;
+}
+
+TEST(EstimatorDeployTest, TrainResumedAfterKillNineEqualsAnUninterruptedRun) {
+    const fs::path dir = ScratchDir();
+    const fs::path data = Render(dir, 16);
+    // About 0.3 s an epoch on one thread: time to kill it between two checkpoints.
+    const std::string options = " --modality rgbd --epochs 6 --patience 10 --threads 1 --seed 3";
+    const fs::path whole = dir / "whole.pt", stopped = dir / "stopped.pt";
+    const fs::path checkpoint = stopped.string() + ".checkpoint";
+    const CommandResult uninterrupted =
+        RunBerrysynth("train " + Q(data) + " -o " + Q(whole) + options);
+    ASSERT_EQ(uninterrupted.exit_code, 0) << uninterrupted.output;
+    EXPECT_FALSE(fs::exists(whole.string() + ".checkpoint"));  // removed once the model is written
+    const std::map<int, std::string> whole_epochs = EpochLines(uninterrupted.output);
+    ASSERT_EQ(whole_epochs.size(), 6u) << uninterrupted.output;
+
+    // kill -9 as soon as the first checkpoint is there.
+    const CommandResult killed = RunShell(
+        "cd " + Q(SourceDir()) + " && { " + Q(BerrysynthBinary()) + " train " + Q(data) + " -o " +
+        Q(stopped) + options + " > " + Q(dir / "killed.log") + " 2>&1 & pid=$!; while [ ! -e " +
+        Q(checkpoint) + " ] && kill -0 $pid 2>/dev/null; do sleep 0.01; done; kill -9 $pid; " +
+        "wait $pid; echo status $?; }");
+    ASSERT_NE(killed.output.find("status 137"), std::string::npos)
+        << killed.output << Slurp(dir / "killed.log");
+    ASSERT_TRUE(fs::exists(checkpoint)) << Slurp(dir / "killed.log");
+    ASSERT_FALSE(fs::exists(stopped)) << "the training ended before it was killed";
+
+    // The checkpoint is not overwritten by mistake, nor continued with other options.
+    const CommandResult refused = RunBerrysynth("train " + Q(data) + " -o " + Q(stopped) + options);
+    EXPECT_EQ(refused.exit_code, 2) << refused.output;
+    EXPECT_NE(refused.output.find("--resume continues it"), std::string::npos) << refused.output;
+    const CommandResult other =
+        RunBerrysynth("train " + Q(data) + " -o " + Q(stopped) + options + " --resume --lr 0.002");
+    EXPECT_EQ(other.exit_code, 2) << other.output;
+    EXPECT_NE(other.output.find("the checkpoint was made with lr 0.001"), std::string::npos)
+        << other.output;
+
+    const CommandResult resumed =
+        RunBerrysynth("train " + Q(data) + " -o " + Q(stopped) + options + " --resume");
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+    std::smatch after;
+    ASSERT_TRUE(std::regex_search(resumed.output, after, std::regex(R"(resumed after epoch (\d))")))
+        << resumed.output;
+    const int from = std::stoi(after[1]);
+    EXPECT_GE(from, 1);
+    EXPECT_LT(from, 6);
+    EXPECT_FALSE(fs::exists(checkpoint));
+    // The resumed epochs are the uninterrupted run's, to the printed digit ...
+    const std::map<int, std::string> resumed_epochs = EpochLines(resumed.output);
+    ASSERT_EQ(resumed_epochs.size(), static_cast<size_t>(6 - from)) << resumed.output;
+    for (const auto& [epoch, text] : resumed_epochs) EXPECT_EQ(text, whole_epochs.at(epoch)) << epoch;
+    // ... and so is the model, bit for bit (one torch thread): predict prints the same vectors.
+    std::string vectors[2];
+    for (int k = 0; k < 2; ++k) {
+        const CommandResult p = RunBerrysynth(
+            "predict " + Q(k == 0 ? whole : stopped) + " --rgb " + Q(data / "rgb/000000.png") +
+            " --depth " + Q(data / "depth/000000.png") + " --boxes " + Q(data / "annotations.json"));
+        ASSERT_EQ(p.exit_code, 0) << p.output;
+        vectors[k] = p.output;
+    }
+    EXPECT_EQ(vectors[0], vectors[1]);
+}
+
+}  // namespace
+}  // namespace berrysynth::testing
