@@ -7,6 +7,7 @@
 #include "estimator/sample_set.h"
 #include "estimator/trainer.h"
 #include "exporters/coco_json.h"
+#include "scene/error.h"
 #include "tools/commands.h"
 
 namespace berrysynth::tools {

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cmath>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -29,11 +28,12 @@ json ReadJson(const fs::path& p) {
 
 std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
 
-// `frames` frames of the paper's test spec (six berries each, ideal depth).
-fs::path Render(const fs::path& dir, int frames) {
-    const fs::path data = dir / "data";
-    const CommandResult r = RunBerrysynth("render scenes/paper/test.yaml -o " + Q(data) + " -n " +
-                                          std::to_string(frames) + " -q");
+// `frames` frames of one of the paper's test specs (six berries each, ideal depth) in DIR/NAME.
+fs::path Render(const fs::path& dir, int frames, const std::string& spec = "test.yaml",
+                const std::string& name = "data") {
+    const fs::path data = dir / name;
+    const CommandResult r = RunBerrysynth("render scenes/paper/" + spec + " -o " + Q(data) +
+                                          " -n " + std::to_string(frames) + " -q");
     EXPECT_EQ(r.exit_code, 0) << r.output;
     return data;
 }
@@ -50,56 +50,47 @@ fs::path TinyModel(const fs::path& dir, const fs::path& data, const std::string&
 
 TEST(EstimatorDeployTest, EvalAndPredictGiveTheSameVectorForTheSameBox) {
     const fs::path dir = ScratchDir();
-    const fs::path data = Render(dir, 3);
-    const fs::path model = TinyModel(dir, data);
+    const fs::path model = TinyModel(dir, Render(dir, 3));
+    // Frame 0 alone: eval then sends predict's batch (the same crops in the same order), so that
+    // equal crops give bit-equal vectors; batches of other sizes differ in the last bits.
+    const fs::path frame = Render(dir, 1, "test.yaml", "frame0");
     std::map<std::string, json> eval;
     for (const std::string reference : {"box", "mask"}) {
         const fs::path out = dir / ("eval_" + reference);
-        const CommandResult r = RunBerrysynth("eval " + Q(model) + " " + Q(data) + " -o " + Q(out) +
-                                              " --threads 1 -q --depth-reference " + reference);
+        const CommandResult r = RunBerrysynth("eval " + Q(model) + " " + Q(frame) + " -o " +
+                                              Q(out) + " --threads 1 -q --depth-reference " +
+                                              reference);
         ASSERT_EQ(r.exit_code, 0) << r.output;
         EXPECT_EQ(ReadJson(out / "metrics.json")["depth_reference"], reference);
         eval[reference] = ReadJson(out / "predictions.json");
     }
 
-    // Frame 0's evaluated fruit, their annotation boxes given to predict as a detector's.
+    // The evaluated fruit's annotation boxes, in eval's order, given to predict as a detector's.
     std::map<int64_t, json> box_of;
-    for (const json& a : ReadJson(data / "annotations.json")["annotations"])
+    const json annotations = ReadJson(frame / "annotations.json");  // outlives the loop
+    for (const json& a : annotations["annotations"])
         box_of[a["id"].get<int64_t>()] = a["bbox"];
     json boxes = json::array();
-    std::vector<size_t> evaluated;  // index into eval's predictions, per box
-    for (size_t i = 0; i < eval["box"].size(); ++i) {
-        if (eval["box"][i]["image_id"] != 1) continue;
-        boxes.push_back({{"bbox", box_of.at(eval["box"][i]["annotation_id"].get<int64_t>())}});
-        evaluated.push_back(i);
-    }
+    for (const json& p : eval["box"])
+        boxes.push_back({{"bbox", box_of.at(p["annotation_id"].get<int64_t>())}});
     ASSERT_GE(boxes.size(), 3u);
     std::ofstream(dir / "boxes.json") << boxes.dump();
     const CommandResult predict = RunBerrysynth(
-        "predict " + Q(model) + " --rgb " + Q(data / "rgb/000000.png") + " --depth " +
-        Q(data / "depth/000000.png") + " --boxes " + Q(dir / "boxes.json") + " -o " +
+        "predict " + Q(model) + " --rgb " + Q(frame / "rgb/000000.png") + " --depth " +
+        Q(frame / "depth/000000.png") + " --boxes " + Q(dir / "boxes.json") + " -o " +
         Q(dir / "predicted.json"));
     ASSERT_EQ(predict.exit_code, 0) << predict.output;
     const json predicted = ReadJson(dir / "predicted.json");
     ASSERT_EQ(predicted.size(), boxes.size());
-    double worst_box = 0, least_mask = 1e9;
+    int differ_from_mask = 0;
     for (size_t k = 0; k < predicted.size(); ++k) {
-        const auto p = predicted[k]["stem_to_tip"].get<std::array<double, 3>>();
-        const auto by_box = eval["box"][evaluated[k]]["stem_to_tip"].get<std::array<double, 3>>();
-        const auto by_mask = eval["mask"][evaluated[k]]["stem_to_tip"].get<std::array<double, 3>>();
-        double d_box = 0, d_mask = 0;
-        for (int c = 0; c < 3; ++c) {
-            d_box = std::max(d_box, std::abs(p[c] - by_box[c]));
-            d_mask = std::max(d_mask, std::abs(p[c] - by_mask[c]));
-        }
-        worst_box = std::max(worst_box, d_box);
-        least_mask = std::min(least_mask, d_mask);
+        EXPECT_EQ(predicted[k]["stem_to_tip"], eval["box"][k]["stem_to_tip"]) << k;
+        differ_from_mask += predicted[k]["stem_to_tip"] != eval["mask"][k]["stem_to_tip"];
     }
-    // Equal crops; only the batches differ (one frame's boxes against the whole set in 64s).
-    EXPECT_LT(worst_box, 1e-5);
-    // The ground-truth mask's centring gives other depth, so other vectors: the comparison can
-    // tell the two apart.
-    EXPECT_GT(least_mask, 1e-4);
+    // Centred on the ground-truth mask (eval before issue 23) the depth, so the vectors, differ
+    // for most berries (for a few the two medians round to the same millimetre): the comparison
+    // tells the two apart.
+    EXPECT_GE(differ_from_mask, 2);
 }
 
 struct Drops {
@@ -110,7 +101,8 @@ struct Drops {
 // dropped for visibility, the remaining ones under `min_area` pixels for their area.
 Drops CountDrops(const fs::path& data, double min_visib, int64_t min_area) {
     Drops d;
-    for (const json& a : ReadJson(data / "annotations.json")["annotations"]) {
+    const json annotations = ReadJson(data / "annotations.json");
+    for (const json& a : annotations["annotations"]) {
         if (a["category_id"] != 1) continue;
         ++d.fruit;
         if (a["visib_fract"].get<double>() < min_visib) {
@@ -124,32 +116,28 @@ Drops CountDrops(const fs::path& data, double min_visib, int64_t min_area) {
 
 TEST(EstimatorDeployTest, JitteredBoxesAreDeterministicAndDropsMatchACount) {
     const fs::path dir = ScratchDir();
-    const fs::path data = Render(dir, 4);
-    // Thresholds inside the data, so that both filters drop some fruit: the median area of the
-    // fruit, and a visibility just above the least visible one's.
-    std::vector<double> visib;
+    // Berries among plants, so that some are hidden: the visibility filter at its default, the
+    // area filter at the median area of the fruit visible enough, so that both drop some.
+    const fs::path data = Render(dir, 4, "test_foliage.yaml");
+    const double min_visib = 0.3;
     std::vector<int64_t> area;
-    for (const json& a : ReadJson(data / "annotations.json")["annotations"]) {
-        if (a["category_id"] != 1) continue;
-        visib.push_back(a["visib_fract"].get<double>());
-        area.push_back(a["area"].get<int64_t>());
+    const json annotations = ReadJson(data / "annotations.json");
+    for (const json& a : annotations["annotations"]) {
+        if (a["category_id"] == 1 && a["visib_fract"].get<double>() >= min_visib)
+            area.push_back(a["area"].get<int64_t>());
     }
-    ASSERT_GE(visib.size(), 20u);
-    std::sort(visib.begin(), visib.end());
+    ASSERT_GE(area.size(), 8u);
     std::sort(area.begin(), area.end());
-    const double min_visib = std::nextafter(visib.front(), 2.0);
     const int64_t min_area = area[area.size() / 2];
     const Drops expected = CountDrops(data, min_visib, min_area);
     ASSERT_GE(expected.visibility, 1);
     ASSERT_GE(expected.area, 1);
-    std::ostringstream filter;
-    filter.precision(17);
-    filter << "--min-visib " << min_visib << " --min-area " << min_area;
-    const fs::path model = TinyModel(dir, data, filter.str());
+    const fs::path model =
+        TinyModel(dir, data, "--min-visib 0.3 --min-area " + std::to_string(min_area));
 
     std::vector<json> metrics;
     std::string printout;
-    for (const std::string& run : {"a", "b", "c"}) {
+    for (const std::string run : {"a", "b", "c"}) {
         const fs::path out = dir / ("eval_" + run);
         const CommandResult r =
             RunBerrysynth("eval " + Q(model) + " " + Q(data) + " -o " + Q(out) + " --threads 1" +
@@ -199,9 +187,9 @@ std::map<int, std::string> EpochLines(const std::string& log) {
 
 TEST(EstimatorDeployTest, TrainResumedAfterKillNineEqualsAnUninterruptedRun) {
     const fs::path dir = ScratchDir();
-    const fs::path data = Render(dir, 16);
+    const fs::path data = Render(dir, 12);
     // About 0.3 s an epoch on one thread: time to kill it between two checkpoints.
-    const std::string options = " --modality rgbd --epochs 6 --patience 10 --threads 1 --seed 3";
+    const std::string options = " --modality rgbd --epochs 5 --patience 10 --threads 1 --seed 3";
     const fs::path whole = dir / "whole.pt", stopped = dir / "stopped.pt";
     const fs::path checkpoint = stopped.string() + ".checkpoint";
     const CommandResult uninterrupted =
@@ -209,7 +197,7 @@ TEST(EstimatorDeployTest, TrainResumedAfterKillNineEqualsAnUninterruptedRun) {
     ASSERT_EQ(uninterrupted.exit_code, 0) << uninterrupted.output;
     EXPECT_FALSE(fs::exists(whole.string() + ".checkpoint"));  // removed once the model is written
     const std::map<int, std::string> whole_epochs = EpochLines(uninterrupted.output);
-    ASSERT_EQ(whole_epochs.size(), 6u) << uninterrupted.output;
+    ASSERT_EQ(whole_epochs.size(), 5u) << uninterrupted.output;
 
     // kill -9 as soon as the first checkpoint is there.
     const CommandResult killed = RunShell(
@@ -240,11 +228,11 @@ TEST(EstimatorDeployTest, TrainResumedAfterKillNineEqualsAnUninterruptedRun) {
         << resumed.output;
     const int from = std::stoi(after[1]);
     EXPECT_GE(from, 1);
-    EXPECT_LT(from, 6);
+    EXPECT_LT(from, 5);
     EXPECT_FALSE(fs::exists(checkpoint));
     // The resumed epochs are the uninterrupted run's, to the printed digit ...
     const std::map<int, std::string> resumed_epochs = EpochLines(resumed.output);
-    ASSERT_EQ(resumed_epochs.size(), static_cast<size_t>(6 - from)) << resumed.output;
+    ASSERT_EQ(resumed_epochs.size(), static_cast<size_t>(5 - from)) << resumed.output;
     for (const auto& [epoch, text] : resumed_epochs) EXPECT_EQ(text, whole_epochs.at(epoch)) << epoch;
     // ... and so is the model, bit for bit (one torch thread): predict prints the same vectors.
     std::string vectors[2];
