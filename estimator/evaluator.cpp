@@ -79,7 +79,9 @@ SpeedReport MeasureSpeed(const OrientationModel& model, const SampleSet& set, in
 
 namespace {
 
-std::vector<double> ErrorsDeg(const SampleSet& set, const std::vector<Eigen::Vector3d>& predicted) {
+// The angular error of each sample's prediction.
+std::vector<double> ErrorsDeg(const SampleSet& set,
+                              const std::vector<Eigen::Vector3d>& predicted) {
     std::vector<double> out;
     for (size_t i = 0; i < set.samples.size(); ++i)
         out.push_back(AngularErrorDeg(predicted[i], set.samples[i].stem_to_tip));
@@ -87,10 +89,6 @@ std::vector<double> ErrorsDeg(const SampleSet& set, const std::vector<Eigen::Vec
 }
 
 }  // namespace
-
-std::vector<double> ErrorsDeg(const OrientationModel& model, const SampleSet& set) {
-    return ErrorsDeg(set, model.Predict(set));
-}
 
 Evaluation Evaluate(const OrientationModel& model, const SampleSet& set, int threads) {
     Evaluation e;
@@ -126,7 +124,8 @@ std::vector<JitteredError> EvaluateJittered(const OrientationModel& model,
         jittered.jitter = fraction;
         const SampleSet set = LoadSampleSet(dataset_dir, model.config(), model.info().filter,
                                             jittered, load_threads);
-        out.push_back({fraction, boxes.jitter_seed, Summarise(ErrorsDeg(model, set))});
+        const std::vector<double> errors = ErrorsDeg(set, model.Predict(set));
+        out.push_back({fraction, boxes.jitter_seed, Summarise(errors)});
     }
     return out;
 }

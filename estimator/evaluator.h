@@ -54,9 +54,6 @@ struct Evaluation {
     std::vector<JitteredError> jittered;
 };
 
-// The angular error of each sample's prediction.
-std::vector<double> ErrorsDeg(const OrientationModel& model, const SampleSet& set);
-
 Evaluation Evaluate(const OrientationModel& model, const SampleSet& set, int threads);
 
 // The error with the dataset's boxes jittered by each fraction, `boxes` otherwise kept: the

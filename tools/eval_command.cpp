@@ -87,7 +87,8 @@ Command AddEvalCommand(CLI::App& app) {
                                 j.summary.mean_deg, j.summary.median_deg);
                     sep = ", by";
                 }
-                std::printf("\n  fruit %lld: dropped %lld less visible than %.2f, %lld under %lld px\n",
+                std::printf("\n  fruit %lld: dropped %lld less visible than %.2f, %lld under %lld "
+                            "px\n",
                             static_cast<long long>(stats.fruit),
                             static_cast<long long>(stats.dropped_visibility),
                             info.filter.min_visib_fract, static_cast<long long>(stats.dropped_area),

@@ -93,7 +93,7 @@ Command AddTrainCommand(CLI::App& app) {
         ->check(CLI::Range(1, 64))
         ->capture_default_str();
     sub->add_flag("--resume", args->train.resume,
-                  "Continue the training stopped at MODEL.pt.checkpoint (same dataset and options)");
+                  "Continue the training stopped at MODEL.pt.checkpoint (same dataset, options)");
     sub->add_flag("--force", args->force, "Start over, replacing a stopped training's checkpoint");
     sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
     return {

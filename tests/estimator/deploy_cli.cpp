@@ -233,13 +233,15 @@ TEST(EstimatorDeployTest, TrainResumedAfterKillNineEqualsAnUninterruptedRun) {
     // The resumed epochs are the uninterrupted run's, to the printed digit ...
     const std::map<int, std::string> resumed_epochs = EpochLines(resumed.output);
     ASSERT_EQ(resumed_epochs.size(), static_cast<size_t>(5 - from)) << resumed.output;
-    for (const auto& [epoch, text] : resumed_epochs) EXPECT_EQ(text, whole_epochs.at(epoch)) << epoch;
+    for (const auto& [epoch, text] : resumed_epochs)
+        EXPECT_EQ(text, whole_epochs.at(epoch)) << epoch;
     // ... and so is the model, bit for bit (one torch thread): predict prints the same vectors.
     std::string vectors[2];
     for (int k = 0; k < 2; ++k) {
         const CommandResult p = RunBerrysynth(
             "predict " + Q(k == 0 ? whole : stopped) + " --rgb " + Q(data / "rgb/000000.png") +
-            " --depth " + Q(data / "depth/000000.png") + " --boxes " + Q(data / "annotations.json"));
+            " --depth " + Q(data / "depth/000000.png") + " --boxes " +
+            Q(data / "annotations.json"));
         ASSERT_EQ(p.exit_code, 0) << p.output;
         vectors[k] = p.output;
     }
