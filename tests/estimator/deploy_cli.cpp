@@ -189,7 +189,9 @@ TEST(EstimatorDeployTest, TrainResumedAfterKillNineEqualsAnUninterruptedRun) {
     const fs::path dir = ScratchDir();
     const fs::path data = Render(dir, 12);
     // About 0.3 s an epoch on one thread: time to kill it between two checkpoints.
-    const std::string options = " --modality rgbd --epochs 5 --patience 10 --threads 1 --seed 3";
+    // --augment: the resumed run must also continue torch's random stream.
+    const std::string options =
+        " --modality rgbd --epochs 5 --patience 10 --threads 1 --seed 3 --augment";
     const fs::path whole = dir / "whole.pt", stopped = dir / "stopped.pt";
     const fs::path checkpoint = stopped.string() + ".checkpoint";
     const CommandResult uninterrupted =
