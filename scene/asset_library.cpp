@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <initializer_list>
+#include <numbers>
 
 #include "scene/mesh_loader.h"
 #include "scene/procedural/flower.h"
@@ -45,6 +46,70 @@ Mesh GroundQuad(const BackgroundSpec& bg, const BackgroundSpec::GroundSurface& s
 void Transform(Mesh& mesh, const Eigen::Isometry3f& t) {
     for (Eigen::Vector3f& p : mesh.positions) p = t * p;
     for (Eigen::Vector3f& n : mesh.normals) n = t.linear() * n;
+}
+
+// A mesh file that is not fruit, in metres and Z-up: its spec's scale, then with up_axis: y a
+// quarter turn about +X that takes +Y to +Z.
+Eigen::Affine3f FileTransform(const SceneMeshFile& f) {
+    Eigen::Affine3f t(Eigen::Scaling(static_cast<float>(f.scale)));
+    if (f.y_up) t.prerotate(Eigen::AngleAxisf(static_cast<float>(std::numbers::pi / 2), Eigen::Vector3f::UnitX()));
+    return t;
+}
+
+// The triangles cut into n x n smaller ones, n enough for every edge to be shorter than
+// `max_edge_m`: OccupancyGrid marks the cells of a triangle's corners, edge midpoints and centroid,
+// which covers it only when it is smaller than a cell (a table top is two triangles).
+Mesh Subdivided(const Mesh& mesh, float max_edge_m) {
+    Mesh out;
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+        const Eigen::Vector3f& a = mesh.positions[t[0]];
+        const Eigen::Vector3f& b = mesh.positions[t[1]];
+        const Eigen::Vector3f& c = mesh.positions[t[2]];
+        const float longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+        const int n = std::max(1, static_cast<int>(std::ceil(longest / max_edge_m)));
+        const auto at = [&](int i, int j) { return a + (b - a) * (float(i) / n) + (c - a) * (float(j) / n); };
+        for (int i = 0; i < n; ++i) {
+            for (int j = 0; i + j < n; ++j) {
+                const int base = static_cast<int>(out.positions.size());
+                out.positions.insert(out.positions.end(), {at(i, j), at(i + 1, j), at(i, j + 1)});
+                out.triangles.emplace_back(base, base + 1, base + 2);
+                if (i + j + 1 < n) {
+                    out.positions.push_back(at(i + 1, j + 1));
+                    out.triangles.emplace_back(base + 1, base + 3, base + 2);
+                }
+            }
+        }
+    }
+    return out;
+}
+
+// At most this many cells in a scene mesh's occupancy box (one bit each): a greenhouse-sized
+// file gets coarser cells than kSceneCell_m rather than gigabytes.
+constexpr double kMaxSceneCells = 1 << 27;
+// Fine enough to keep a berry off a table top, coarse enough for a bench of metres.
+constexpr float kSceneCell_m = 0.01f;
+
+// The space that a mesh file's surface fills, for the placement test: cells of `cell_m`, or
+// coarser where the mesh's box would need more than kMaxSceneCells of them.
+std::shared_ptr<const OccupancyGrid> FileOccupancy(const Mesh& mesh, float cell_m) {
+    const Eigen::Vector3f size = ComputeBounds(mesh).Size() + Eigen::Vector3f::Constant(2 * cell_m);
+    const double volume = double(size.x()) * size.y() * size.z();
+    const float cell = std::max(cell_m, static_cast<float>(std::cbrt(volume / kMaxSceneCells)));
+    return std::make_shared<const OccupancyGrid>(Subdivided(mesh, cell), cell);
+}
+
+// A mesh file that is not fruit (foliage[].mesh, scene_meshes[].mesh; part `node` of it, or all
+// of it), in metres and Z-up.
+Asset FileAsset(const SceneMeshFile& f, int node, const std::string& name) {
+    MeshFile file = LoadMesh(f.file, f.loc, node);
+    const Eigen::Affine3f t = FileTransform(f);
+    for (Eigen::Vector3f& p : file.mesh.positions) p = t * p;
+    for (Eigen::Vector3f& n : file.mesh.normals) n = (t.linear() * n).normalized();
+    Asset a;
+    a.id = NextAssetId();
+    a.name = name;
+    a.mesh = std::move(file.mesh);
+    return a;
 }
 
 uint64_t Mix(uint64_t h, std::initializer_list<double> fields) {
@@ -174,6 +239,23 @@ AssetLibrary::AssetLibrary(const SceneSpec& spec) {
                 slot = std::make_shared<const Asset>(MakeFruitAsset(std::move(file.mesh), *file.stem * s, *file.tip * s, m.as_written));
             }
             mesh_fruit_.back().push_back(slot);
+        }
+    }
+    for (const FoliageSpec& f : spec.foliage) {
+        mesh_plants_.emplace_back();
+        if (!f.mesh) continue;
+        auto asset = std::make_shared<const Asset>(FileAsset(*f.mesh, -1, f.mesh->as_written));
+        PlantAsset& plant = mesh_plants_.back().emplace();
+        plant.occupied = FileOccupancy(asset->mesh, kOccupancyCell_m);
+        for (const Eigen::Vector3d& q : f.truss_points) plant.truss_points.push_back(FileTransform(*f.mesh) * q.cast<float>());
+        plant.mesh = std::move(asset);
+    }
+    for (const SceneMeshSpec& s : spec.scene_meshes) {
+        const std::vector<std::string> nodes = s.separate_nodes ? MeshNodes(s.mesh.file, s.mesh.loc) : std::vector<std::string>{""};
+        for (size_t k = 0; k < nodes.size(); ++k) {
+            const std::string name = s.mesh.as_written + (s.separate_nodes ? "#" + nodes[k] : "");
+            auto asset = std::make_shared<const Asset>(FileAsset(s.mesh, s.separate_nodes ? static_cast<int>(k) : -1, name));
+            scene_meshes_.push_back({asset, FileOccupancy(asset->mesh, kSceneCell_m), s.world_from_mesh, s.category});
         }
     }
     if (std::any_of(spec.foliage.begin(), spec.foliage.end(),

@@ -59,6 +59,15 @@ struct PlantAsset {
     std::vector<Eigen::Vector3f> truss_points;      // plant frame: Plant::truss_points
 };
 
+// A scene_meshes entry's instance (one per node with `nodes: separate`): placed once, the same
+// in every frame, and, as plants are, kept out of by fruit.
+struct SceneMeshAsset {
+    std::shared_ptr<const Asset> mesh;  // named "FILE" or "FILE#NODE"; mesh frame, metres
+    std::shared_ptr<const OccupancyGrid> occupied;  // mesh frame
+    Eigen::Isometry3d world_from_mesh = Eigen::Isometry3d::Identity();
+    Category category = Category::kOther;
+};
+
 uint32_t NextAssetId();
 
 // Flowers made per spec, each of a size and cupping of its own (scene/procedural/flower.h).
@@ -83,6 +92,10 @@ public:
     ProceduralFruit Procedural(const StrawberryParams& params) const;
     // The same for a plant.
     PlantAsset Plant(const PlantParams& params) const;
+    // Foliage group `group`'s mesh plant (foliage[].mesh), loaded once; the group must have one.
+    const PlantAsset& MeshPlant(size_t group) const { return *mesh_plants_[group]; }
+    // Every scene_meshes entry's instances, in the spec's order (a file's nodes in its order).
+    const std::vector<SceneMeshAsset>& SceneMeshes() const { return scene_meshes_; }
     // kFlowerVariants flowers (category 4) when a foliage group can draw flowers, else none.
     const std::vector<std::shared_ptr<const Asset>>& Flowers() const { return flowers_; }
     // The ground plane of each surface the spec's frames can draw (none without a plane).
@@ -103,6 +116,8 @@ private:
     std::vector<std::vector<std::shared_ptr<const Asset>>> mesh_fruit_;
     std::vector<std::pair<GroundKind, std::shared_ptr<const Asset>>> grounds_;
     std::vector<std::shared_ptr<const Asset>> flowers_;
+    std::vector<std::optional<PlantAsset>> mesh_plants_;  // by foliage group; set for mesh groups
+    std::vector<SceneMeshAsset> scene_meshes_;
     mutable std::mutex mutex_;
     mutable Cache<ProceduralFruit> berries_;
     mutable Cache<PlantAsset> plants_;

@@ -15,18 +15,10 @@
 #include "scene/asset_library.h"
 #include "scene/camera.h"
 #include "scene/camera_presets.h"
+#include "scene/category.h"
 #include "scene/environment.h"
 
 namespace berrysynth::scene {
-
-// What an instance is: DATASET.md's category ids (version 2), written as `categories` and in
-// images[].instances. Fruit and peduncles are annotated (masks, boxes, keypoints); every
-// category appears in the instance map.
-enum class Category { kFruit = 1, kPlant = 2, kPeduncle = 3, kFlower = 4, kGround = 5, kOther = 6 };
-inline constexpr int kCategoryCount = 6;
-const char* CategoryName(Category c);           // "strawberry", "plant", ...
-const char* CategorySupercategory(Category c);  // "fruit", "foliage", ...
-inline bool Annotated(Category c) { return c == Category::kFruit || c == Category::kPeduncle; }
 
 // An instance's material over its mesh's (fruit[].material, foliage[].roughness): drawn per
 // instance, so that instances share their asset's mesh and its upload. Unset: the mesh's.

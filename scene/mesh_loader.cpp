@@ -641,6 +641,45 @@ std::vector<Part> PlyCorners(const PlyFile& ply, const aiScene* scene, const std
     return out;
 }
 
+// Whether the node or a node below it holds faces (triangles or polygons, not points or lines).
+bool HoldsSurface(const aiScene* scene, const aiNode* node) {
+    for (unsigned i = 0; i < node->mNumMeshes; ++i) {
+        if (scene->mMeshes[node->mMeshes[i]]->mPrimitiveTypes & (aiPrimitiveType_TRIANGLE | aiPrimitiveType_POLYGON)) return true;
+    }
+    for (unsigned i = 0; i < node->mNumChildren; ++i) {
+        if (HoldsSurface(scene, node->mChildren[i])) return true;
+    }
+    return false;
+}
+
+// MeshNodes' parts: the root (its own meshes only) where it has meshes, then each child of the
+// root that holds a surface.
+std::vector<aiNode*> Parts(const aiScene* scene) {
+    std::vector<aiNode*> parts;
+    aiNode* root = scene->mRootNode;
+    if (root->mNumMeshes > 0) parts.push_back(root);
+    for (unsigned i = 0; i < root->mNumChildren; ++i) {
+        if (HoldsSurface(scene, root->mChildren[i])) parts.push_back(root->mChildren[i]);
+    }
+    return parts;
+}
+
+// The node and those below it reference no meshes: PreTransformVertices then leaves theirs out.
+void DropMeshes(aiNode* node) {
+    node->mNumMeshes = 0;
+    for (unsigned i = 0; i < node->mNumChildren; ++i) DropMeshes(node->mChildren[i]);
+}
+
+// Keeps only part `k` of Parts: the nodes of every other part reference no meshes.
+void KeepPart(const aiScene* scene, size_t k) {
+    aiNode* root = scene->mRootNode;
+    aiNode* kept = Parts(scene)[k];
+    if (kept != root) root->mNumMeshes = 0;
+    for (unsigned i = 0; i < root->mNumChildren; ++i) {
+        if (root->mChildren[i] != kept) DropMeshes(root->mChildren[i]);
+    }
+}
+
 }  // namespace
 }  // namespace berrysynth::scene
 
@@ -659,32 +698,38 @@ void aiAssertViolation(const char* expression, const char* file, int line) {
 
 namespace berrysynth::scene {
 
-MeshFile LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
-    const std::string where = named_at.ToString() + ": mesh '" + path.string() + "'";
+namespace {
+
+std::string Extension(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    return ext;
+}
+
+std::string Unreadable(const Assimp::Importer& importer, const std::string& where) {
+    return where + (failed_assimp_check.empty() ? ": cannot be read: " + std::string(importer.GetErrorString())
+                                                : ": assimp could not read this mesh (internal check " + failed_assimp_check + ")") +
+           "; re-export it as OBJ, PLY, STL, DAE, glTF or FBX with triangle faces and finite vertex positions";
+}
+
+// The file read by assimp, checked, Z-up (COLLADA), before post-processing; null never.
+const aiScene* ReadScene(Assimp::Importer& importer, const std::filesystem::path& path, const std::string& where, std::optional<PlyFile>& ply) {
     // assimp reads a file that starts with PLY's magic as PLY whatever its extension, when the
     // extension's reader refuses it (tools/fuzz: a .glb holding a PLY without end_header hung).
     char magic[3] = {};
     std::ifstream(path, std::ios::binary).read(magic, sizeof magic);
-    std::optional<PlyFile> ply;
     if (path.extension() == ".ply" || path.extension() == ".PLY" || std::string_view(magic, sizeof magic) == "ply") {
         ply = ReadPly(path, where, false);
         if (NeedsPlyCorners(*ply)) ply = ReadPly(path, where, true);  // with the values PlyCorners reads
     }
-    Assimp::Importer importer;
     // PreTransformVertices flattens the node hierarchy with its transforms; points and lines
     // are dropped by SortByPType + the ignore flags.
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
     // COLLADA nodes are named by their name attribute (what modelling tools show), not their id.
     importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_USE_COLLADA_NAMES, true);
-    const std::string reexport = "; re-export it as OBJ, PLY, STL, DAE, glTF or FBX with triangle faces and finite vertex positions";
     failed_assimp_check.clear();
-    const auto unreadable = [&] {
-        return where + (failed_assimp_check.empty() ? ": cannot be read: " + std::string(importer.GetErrorString())
-                                                    : ": assimp could not read this mesh (internal check " + failed_assimp_check + ")") +
-               reexport;
-    };
     const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
-    if (scene == nullptr) ThrowBadInput(unreadable());
+    if (scene == nullptr) ThrowBadInput(Unreadable(importer, where));
     // Checked before post-processing: FindInvalidData would drop a mesh with a NaN vertex and
     // leave only "no meshes remaining".
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
@@ -696,9 +741,7 @@ MeshFile LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
             }
         }
     }
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (ext == ".dae") {
+    if (Extension(path) == ".dae") {
         // assimp turns every COLLADA file Y-up (Z_UP: (x, y, z) -> (x, z, -y)) in the root node;
         // a turn of +90 degrees about X undoes that for Z_UP and makes Y_UP files Z-up, as Gazebo
         // does. The importer lets its scene be edited before post-processing.
@@ -706,6 +749,33 @@ MeshFile LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
         aiNode* root = const_cast<aiScene*>(scene)->mRootNode;
         root->mTransformation = y_up_to_z_up * root->mTransformation;
     }
+    return scene;
+}
+
+std::string Where(const std::filesystem::path& path, const FileLoc& named_at) { return named_at.ToString() + ": mesh '" + path.string() + "'"; }
+
+}  // namespace
+
+std::vector<std::string> MeshNodes(const std::filesystem::path& path, const FileLoc& named_at) {
+    const std::string where = Where(path, named_at);
+    Assimp::Importer importer;
+    std::optional<PlyFile> ply;
+    const aiScene* scene = ReadScene(importer, path, where, ply);
+    std::vector<std::string> names;
+    for (const aiNode* node : Parts(scene)) {
+        names.push_back(node->mName.length > 0 ? node->mName.C_Str() : "node" + std::to_string(names.size()));
+    }
+    if (names.empty()) ThrowBadInput(where + ": has no triangles; export the surface, not just points or lines");
+    return names;
+}
+
+MeshFile LoadMesh(const std::filesystem::path& path, const FileLoc& named_at, int node) {
+    const std::string where = Where(path, named_at);
+    Assimp::Importer importer;
+    std::optional<PlyFile> ply;
+    const aiScene* scene = ReadScene(importer, path, where, ply);
+    if (node >= 0) KeepPart(scene, static_cast<size_t>(node));
+    const std::string ext = Extension(path);
     MeshFile out;
     // Before PreTransformVertices, which removes the node hierarchy.
     out.stem = AxisNode(scene, "stem", where);
@@ -720,7 +790,7 @@ MeshFile LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
     scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                          aiProcess_PreTransformVertices | aiProcess_SortByPType |
                                          aiProcess_GenSmoothNormals | aiProcess_FindInvalidData);
-    if (scene == nullptr) ThrowBadInput(unreadable());
+    if (scene == nullptr) ThrowBadInput(Unreadable(importer, where));
     const bool gltf = ext == ".gltf" || ext == ".glb";
     // Each textured material's tile; glTF's alphaMode OPAQUE (its default) ignores alpha.
     std::vector<Tile> tiles;
@@ -746,6 +816,7 @@ MeshFile LoadMesh(const std::filesystem::path& path, const FileLoc& named_at) {
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
         const aiMesh* in = scene->mMeshes[m];
         if (!(in->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+        if (node >= 0 && in->mNumFaces == 0) continue;  // another part's material, in case PreTransformVertices keeps it
         Part& part = parts.emplace_back();
         if (in->HasTextureCoords(0) && tile_of.contains(in->mMaterialIndex)) part.tile = tile_of[in->mMaterialIndex];
         // The MTL and glTF rule: the texture multiplies the diffuse colour.

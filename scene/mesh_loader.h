@@ -20,6 +20,8 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "scene/error.h"
 #include "scene/mesh.h"
@@ -37,6 +39,13 @@ struct MeshFile {
 // Throws Error naming `named_at` (where the spec names the file) and the file itself when the
 // file is unreadable, has no triangles, has non-finite vertices or only degenerate triangles, names
 // a texture that cannot be read (or an opacity map of another size than its diffuse map), or has one stem/tip node without the other or either twice.
-MeshFile LoadMesh(const std::filesystem::path& path, const FileLoc& named_at);
+// With `node` >= 0, only that node of MeshNodes' list (the file's root's child, or the root
+// itself) and what lies below it, with its transforms.
+MeshFile LoadMesh(const std::filesystem::path& path, const FileLoc& named_at, int node = -1);
+
+// The names of the file's parts that `nodes: separate` makes instances of: the root node's
+// children that hold triangles below them, in the file's order (the root itself, named as the
+// file gives it, where it holds meshes of its own). Throws Error as LoadMesh does.
+std::vector<std::string> MeshNodes(const std::filesystem::path& path, const FileLoc& named_at);
 
 }  // namespace berrysynth::scene

@@ -503,10 +503,11 @@ std::vector<PlacedPlant> PlacePlants(const SceneSpec& spec, const AssetLibrary& 
         const FoliageSpec& fs = spec.foliage[g];
         const int count = static_cast<int>(std::lround(draw(fs.count, "foliage." + std::to_string(g) + ".count")));
         for (int k = 0; k < count; ++k) {
-            const PlantParams params = DrawVariant<PlantParams>(fs, fs.variants, spec.seed,
-                                                                kPlantGroupTag + g, rng, SamplePlant);
-            PlacedPlant p{Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity(),
-                          assets.Plant(params), {}, &fs};
+            // A mesh plant draws no parameters: its draws are those of its pose.
+            const PlantAsset asset = fs.mesh ? assets.MeshPlant(g)
+                                             : assets.Plant(DrawVariant<PlantParams>(fs, fs.variants, spec.seed,
+                                                                                     kPlantGroupTag + g, rng, SamplePlant));
+            PlacedPlant p{Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity(), asset, {}, &fs};
             p.world_from_plant.translation() = SampleVec3(fs.position, rng);
             p.world_from_plant.rotate(
                 Eigen::AngleAxisd(fs.yaw_deg.Sample(rng) * kDegToRad, Eigen::Vector3d::UnitZ()));
@@ -530,8 +531,10 @@ std::vector<TrussSite> TrussSites(const std::vector<PlacedPlant>& plants) {
     for (size_t i = 0; i < plants.size(); ++i) {
         const PlacedPlant& p = plants[i];
         for (const Eigen::Vector3f& q : p.asset.truss_points) {
+            // A mesh plant's point above its crown has no outward: the plant's +X stands in.
+            const Eigen::Vector3d flat(q.x(), q.y(), 0);
             const Eigen::Vector3d outward = p.world_from_plant.linear() *
-                                            Eigen::Vector3d(q.x(), q.y(), 0).normalized();
+                                            (flat.norm() > 1e-9 ? flat.normalized() : Eigen::Vector3d::UnitX());
             sites.push_back({p.world_from_plant * q.cast<double>(), outward, i});
         }
     }
@@ -586,10 +589,12 @@ std::vector<PlacedFlower> PlaceFlowers(const AssetLibrary& assets,
 class FruitPlacer {
   public:
     FruitPlacer(const std::vector<PlacedPlant>& plants, std::vector<TrussSite>& sites,
-                const std::vector<PlacedFlower>& flowers, std::optional<double> ground_z,
-                const Eigen::Matrix3d& camera_from_world, Rng& rng, Rng& appearance_rng)
-        : plants_(plants), sites_(sites), flowers_(flowers), ground_z_(ground_z),
-          camera_from_world_(camera_from_world), rng_(rng), appearance_rng_(appearance_rng) {}
+                const std::vector<PlacedFlower>& flowers, const std::vector<SceneMeshAsset>& scene_meshes,
+                std::optional<double> ground_z, const Eigen::Matrix3d& camera_from_world, Rng& rng, Rng& appearance_rng)
+        : plants_(plants), sites_(sites), flowers_(flowers), scene_meshes_(scene_meshes), ground_z_(ground_z),
+          camera_from_world_(camera_from_world), rng_(rng), appearance_rng_(appearance_rng) {
+        for (const SceneMeshAsset& m : scene_meshes) mesh_from_world_.push_back(m.world_from_mesh.inverse().cast<float>());
+    }
 
     // Draws each group's fruit: its asset, then its pose.
     void AddGroups(const SceneSpec& spec, const AssetLibrary& assets, FrameDraw& draw) {
@@ -747,6 +752,12 @@ class FruitPlacer {
                 if (p.asset.occupied->IntersectsSphere(plant_from_world * s.centre, s.radius_m)) return false;
             }
         }
+        // Stalk included: nothing holds a fruit up against a scene mesh.
+        for (size_t m = 0; m < scene_meshes_.size(); ++m) {
+            for (const Sphere& s : pf.world_extent) {
+                if (scene_meshes_[m].occupied->IntersectsSphere(mesh_from_world_[m] * s.centre, s.radius_m)) return false;
+            }
+        }
         return true;
     }
 
@@ -761,6 +772,8 @@ class FruitPlacer {
     const std::vector<PlacedPlant>& plants_;
     std::vector<TrussSite>& sites_;
     const std::vector<PlacedFlower>& flowers_;
+    const std::vector<SceneMeshAsset>& scene_meshes_;
+    std::vector<Eigen::Isometry3f> mesh_from_world_;  // of each scene mesh
     const std::optional<double> ground_z_;
     const Eigen::Matrix3d camera_from_world_;
     Rng& rng_;
@@ -793,12 +806,13 @@ Instance SampleGround(const SceneSpec& spec, const AssetLibrary& assets, FrameDe
     return g;
 }
 
-// Fruit first (ids 1..n, in spec order), then their stalks, the plants, flowers, the ground. The stalks'
+// Fruit first (ids 1..n, in spec order), then their stalks, the plants, flowers, the ground, the
+// scene meshes (in AssetLibrary::SceneMeshes' order). The stalks'
 // picking offsets come from a stream of their own, drawn alike each time the frame's instances
 // are assembled again (occlusion targets re-place fruit, not their count).
 void AssembleInstances(std::vector<PlacedFruit>& fruit, const std::vector<PlacedPlant>& plants,
                        const std::vector<PlacedFlower>& flowers, const Instance& ground,
-                       FrameDescription& f) {
+                       const std::vector<SceneMeshAsset>& scene_meshes, FrameDescription& f) {
     f.instances.clear();
     uint16_t next_id = 1;
     for (PlacedFruit& pf : fruit) {
@@ -835,13 +849,22 @@ void AssembleInstances(std::vector<PlacedFruit>& fruit, const std::vector<Placed
         f.instances.push_back(ground);
         f.instances.back().instance_id = next_id++;
     }
+    for (const SceneMeshAsset& m : scene_meshes) {
+        Instance placed;
+        placed.asset = m.mesh;
+        placed.world_from_object = m.world_from_mesh;
+        placed.category = m.category;
+        placed.instance_id = next_id++;
+        f.instances.push_back(placed);
+    }
 }
 
 // Occlusion targets: fruit whose hidden share falls outside their group's range are drawn again,
 // then the frame is measured again, since moving one fruit changes what it hides.
 void MeetOcclusionTargets(FruitPlacer& placer, const std::vector<PlacedPlant>& plants,
                           const std::vector<PlacedFlower>& flowers, const Instance& ground,
-                          const FruitVisibility& visibility, FrameDescription& f) {
+                          const std::vector<SceneMeshAsset>& scene_meshes, const FruitVisibility& visibility,
+                          FrameDescription& f) {
     BERRYSYNTH_CHECK(visibility);
     std::vector<PlacedFruit>& fruit = placer.fruit;
     for (int round = 0;; ++round) {
@@ -861,7 +884,7 @@ void MeetOcclusionTargets(FruitPlacer& placer, const std::vector<PlacedPlant>& p
                                    " re-placements; widen the range, or move the fruit or the occluders so such occlusion is common");
         }
         for (size_t k : outside) placer.Place(k);
-        AssembleInstances(fruit, plants, flowers, ground, f);
+        AssembleInstances(fruit, plants, flowers, ground, scene_meshes, f);
     }
 }
 
@@ -933,12 +956,12 @@ FrameDescription SampleFrame(const SceneSpec& spec, const AssetLibrary& assets, 
     const std::vector<PlacedFlower> flowers = PlaceFlowers(assets, plants, f.seed, sites);
     const std::optional<double> ground_z =
         assets.Grounds().empty() ? std::nullopt : std::optional(spec.background.ground_height_m);
-    FruitPlacer placer(plants, sites, flowers, ground_z, f.world_from_camera.linear().transpose(),
-                       rng, appearance_rng);
+    FruitPlacer placer(plants, sites, flowers, assets.SceneMeshes(), ground_z,
+                       f.world_from_camera.linear().transpose(), rng, appearance_rng);
     placer.AddGroups(spec, assets, draw);
     const Instance ground = SampleGround(spec, assets, f);
-    AssembleInstances(placer.fruit, plants, flowers, ground, f);
-    if (NeedsVisibility(spec)) MeetOcclusionTargets(placer, plants, flowers, ground, visibility, f);
+    AssembleInstances(placer.fruit, plants, flowers, ground, assets.SceneMeshes(), f);
+    if (NeedsVisibility(spec)) MeetOcclusionTargets(placer, plants, flowers, ground, assets.SceneMeshes(), visibility, f);
     return f;
 }
 
@@ -962,7 +985,7 @@ std::vector<std::shared_ptr<const Asset>> GenerateVariants(const SceneSpec& spec
     }
     for (size_t g = 0; g < spec.foliage.size(); ++g) {
         const FoliageSpec& f = spec.foliage[g];
-        for (int v = 0; v < f.variants; ++v) {
+        for (int v = 0; !f.mesh && v < f.variants; ++v) {
             jobs.push_back([&, g, v] {
                 return std::vector<std::shared_ptr<const Asset>>{assets.Plant(Variant<PlantParams>(f, spec.seed, kPlantGroupTag + g, v, SamplePlant)).mesh};
             });
@@ -976,6 +999,10 @@ std::vector<std::shared_ptr<const Asset>> GenerateVariants(const SceneSpec& spec
         for (const auto& mesh : assets.MeshFruit(g)) out.push_back(mesh);
     }
     for (const auto& ground : assets.Grounds()) out.push_back(ground.second);
+    for (size_t g = 0; g < spec.foliage.size(); ++g) {
+        if (spec.foliage[g].mesh) out.push_back(assets.MeshPlant(g).mesh);
+    }
+    for (const SceneMeshAsset& m : assets.SceneMeshes()) out.push_back(m.mesh);
     return out;
 }
 

@@ -1,17 +1,47 @@
 // `foliage`: groups of procedural strawberry plants.
 #include "scene/spec/spec_sections.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <string_view>
 
 #include "scene/procedural/foliage.h"
 
 namespace berrysynth::scene {
 namespace {
 
+// The keys a mesh plant (foliage[].mesh) takes; the others shape a generated plant.
+constexpr std::string_view kMeshPlantKeys[] = {"count", "position", "yaw_deg", "flowers", "roughness", "specular",
+                                               "mesh", "scale", "up_axis", "truss_points"};
+
+// `mesh` with its scale, up axis and truss points; a generator key beside it is refused, and
+// the mesh's keys without it.
+void ReadMeshPlant(const SpecReader& r, const SpecMap& m, const YAML::Node& node, FoliageSpec& f) {
+    if (!m.Given("mesh")) {
+        for (const char* key : {"scale", "up_axis", "truss_points"}) {
+            if (m.Given(key)) r.Fail(m.Given(key), std::string("foliage[].") + key + " belongs to a mesh plant; give foliage[].mesh too, or remove it");
+        }
+        return;
+    }
+    for (const auto& entry : node) {
+        const std::string key = entry.first.as<std::string>();
+        if (std::find(std::begin(kMeshPlantKeys), std::end(kMeshPlantKeys), key) == std::end(kMeshPlantKeys)) {
+            r.Fail(entry.first, "foliage[]." + key + " shapes a generated plant, and this group's plants are foliage[].mesh; remove one of them");
+        }
+    }
+    f.mesh = ReadMeshFile(r, m);
+    if (const YAML::Node points = m.Given("truss_points")) {
+        if (!points.IsSequence()) r.Fail(points, "foliage[].truss_points must be a list of [x, y, z] points in the mesh file's coordinates");
+        for (const auto& point : points) f.truss_points.push_back(r.Vector3(point, "foliage[].truss_points[]"));
+    }
+}
+
 FoliageSpec ReadPlantGroup(const SpecReader& r, const YAML::Node& node) {
     const SpecMap m(r, node, "foliage[]");
     FoliageSpec f;
     f.loc = m.Loc();
+    ReadMeshPlant(r, m, node, f);
     f.count = m.Distribution("count");
     f.position = m.Vector("position", "a foliage group");
     f.yaw_deg = m.Distribution("yaw_deg");
@@ -20,13 +50,13 @@ FoliageSpec ReadPlantGroup(const SpecReader& r, const YAML::Node& node) {
     f.lod = m.Distribution("lod");
     f.truss_count = m.Distribution("truss_count");
     f.flowers = m.Distribution("flowers");
-    const long points = kFruitPerTruss * std::lround(f.truss_count.Lowest());
+    const long points = f.LeastTrussPoints();
     if (std::lround(f.flowers.Highest()) > points) {
         r.Fail(m.Given("flowers"),
                "foliage[].flowers: up to " + std::to_string(std::lround(f.flowers.Highest())) +
                    " flowers on a plant with " + std::to_string(points) + " truss points (" +
-                   std::to_string(kFruitPerTruss) +
-                   " per truss, truss_count at its lowest); lower flowers or raise truss_count");
+                   (f.mesh ? std::string("its truss_points); lower flowers or list more truss_points")
+                           : std::to_string(kFruitPerTruss) + " per truss, truss_count at its lowest); lower flowers or raise truss_count"));
     }
     f.min_petiole_length_m = m.Distribution("min_petiole_length_m");
     f.max_petiole_length_m = m.Distribution("max_petiole_length_m");
@@ -62,6 +92,10 @@ FoliageSpec ReadPlantGroup(const SpecReader& r, const YAML::Node& node) {
 }
 
 }  // namespace
+
+long FoliageSpec::LeastTrussPoints() const {
+    return mesh ? static_cast<long>(truss_points.size()) : kFruitPerTruss * std::lround(truss_count.Lowest());
+}
 
 std::vector<FoliageSpec> ReadFoliage(const SpecReader& r, const YAML::Node& list) {
     if (!list.IsSequence()) {

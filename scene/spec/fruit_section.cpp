@@ -216,15 +216,10 @@ FruitMesh MeshAt(const SpecReader& r, const YAML::Node& named_at,
                  const std::string& line) {
     FruitMesh mesh;
     mesh.as_written = (folder / name).string();
-    mesh.file = r.file().parent_path() / mesh.as_written;
+    mesh.file = ExistingFile(r, named_at, mesh.as_written, "mesh file '" + name + "'", line);
     mesh.loc = r.Loc(named_at);
     mesh.line = line;
     mesh.scale = 1;
-    if (!std::filesystem::is_regular_file(mesh.file)) {
-        r.Fail(named_at, line + "mesh file '" + name + "' not found (looked for " +
-                             mesh.file.string() + "; paths are relative to the " +
-                             (line.empty() ? "spec's" : "library's") + " folder)");
-    }
     return mesh;
 }
 

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -16,6 +17,7 @@
 
 #include "scene/camera.h"
 #include "scene/camera_presets.h"
+#include "scene/category.h"
 #include "scene/environment.h"
 #include "scene/error.h"
 #include "scene/mesh.h"
@@ -246,6 +248,16 @@ struct FruitSpec {
     FileLoc loc;
 };
 
+// A mesh file that is not fruit (foliage[].mesh, scene_meshes[].mesh), read by LoadMesh as fruit
+// meshes are: its textures and material as the file gives them.
+struct SceneMeshFile {
+    std::filesystem::path file;  // resolved against the spec's folder
+    std::string as_written;      // relative to the spec's folder: the asset's name
+    FileLoc loc;                 // the spec's `mesh:` value, where errors in the file point
+    double scale{};              // mesh units to metres
+    bool y_up{};                 // `up_axis: y`: the file's +Y turned into +Z (after the scale)
+};
+
 // A group of `count` procedural strawberry plants (scene/procedural/foliage.h): leaf rosettes
 // whose crowns stand at `position`, turned by `yaw_deg` about world +Z.
 struct FoliageSpec {
@@ -262,6 +274,24 @@ struct FoliageSpec {
     int variants{};  // plants drawn once per run; each plant of a frame takes one (0: all unique)
     bool leaf_cards{};  // `leaves: cards`: alpha-textured cards (scene::LeafForm::kCards)
     bool stipules{};    // scene::LeafParams::stipules
+    // `mesh`: every plant of the group is this file, not a generated plant (the generator's keys
+    // are refused with it); on_plants fruit hang from its truss_points, given in the file's
+    // coordinates (before scale and up_axis), none when the spec gives none.
+    std::optional<SceneMeshFile> mesh;
+    std::vector<Eigen::Vector3d> truss_points;
+    FileLoc loc;
+
+    // Truss points of each plant at the fewest: a mesh's, or kFruitPerTruss per truss.
+    long LeastTrussPoints() const;
+};
+
+// An entry of `scene_meshes`: a mesh file placed once in the world, the same in every frame
+// (greenhouse gutters, tables, substrate bags, a whole scene of many nodes).
+struct SceneMeshSpec {
+    SceneMeshFile mesh;
+    Eigen::Isometry3d world_from_mesh = Eigen::Isometry3d::Identity();  // position, rotation_deg
+    Category category = Category::kOther;
+    bool separate_nodes{};  // `nodes: separate`: one instance per node of the file's root
     FileLoc loc;
 };
 
@@ -317,6 +347,7 @@ struct SceneSpec {
     std::vector<LightSpec> lights;
     std::vector<FruitSpec> fruit;
     std::vector<FoliageSpec> foliage;
+    std::vector<SceneMeshSpec> scene_meshes;
     SensorSpec sensor;
     OutputSpec output;
     std::string source_yaml;  // the spec's text with includes resolved, for ResolvedSpecYaml

@@ -28,6 +28,7 @@ constexpr Key kSpecKeys[] = {
     {"", "lights", kList},
     {"", "fruit", kList},
     {"", "foliage", kList},
+    {"", "scene_meshes", kList},
     {"", "sensor", kMap},
     {"", "output", kMap},
 
@@ -244,6 +245,18 @@ constexpr Key kSpecKeys[] = {
     {"foliage[]", "specular", kScalar, kFraction},
     {"foliage[]", "variants", kInteger, kVariants, "8"},
     {"foliage[]", "leaves", kName, {}, "geometry"},
+    {"foliage[]", "mesh", kPath},
+    {"foliage[]", "scale", kNumber, {1e-6, 1e6}, "1"},
+    {"foliage[]", "up_axis", kName, {}, "z"},
+    {"foliage[]", "truss_points", kList},  // each [x, y, z], mesh coordinates
+
+    {"scene_meshes[]", "mesh", kPath},
+    {"scene_meshes[]", "scale", kNumber, {1e-6, 1e6}, "1"},
+    {"scene_meshes[]", "up_axis", kName, {}, "z"},
+    {"scene_meshes[]", "position", kNumbers, {}, "[0, 0, 0]"},
+    {"scene_meshes[]", "rotation_deg", kNumbers, {}, "[0, 0, 0]"},
+    {"scene_meshes[]", "category", kName, {}, "other"},
+    {"scene_meshes[]", "nodes", kName, {}, "merged"},
 
     {"output", "image_format", kName, {}, "png"},
     {"output", "jpeg_quality", kInteger, {1, 100}, "95"},

@@ -98,14 +98,16 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
     }
     if (own("fruit")) spec.fruit = ReadFruit(r, top.Required("fruit", "the spec"));
     if (const YAML::Node foliage = top.Given("foliage")) spec.foliage = ReadFoliage(r, foliage);
+    if (const YAML::Node meshes = top.Given("scene_meshes")) spec.scene_meshes = ReadSceneMeshes(r, meshes);
     if (own("sensor")) spec.sensor = ReadSensor(r, top.Given("sensor"));
     // Every on_plants fruit takes a truss point of its own; flowers take theirs first.
     long plants = 0, free_points = 0, hanging = 0;
+    bool mesh_plants = false;
     for (const FoliageSpec& g : spec.foliage) {
         const long count = std::lround(g.count.Lowest());
         plants += count;
-        free_points += count * (kFruitPerTruss * std::lround(g.truss_count.Lowest()) -
-                                std::lround(g.flowers.Highest()));
+        free_points += count * (g.LeastTrussPoints() - std::lround(g.flowers.Highest()));
+        mesh_plants = mesh_plants || g.mesh;
     }
     for (const FruitSpec& f : spec.fruit) {
         if (!f.on_plants) continue;
@@ -121,7 +123,8 @@ SceneSpec Parse(const std::string& yaml_text, const std::filesystem::path& name,
                                std::to_string(free_points) + " free truss points (each foliage[].count at its lowest times " +
                                std::to_string(kFruitPerTruss) +
                                " per truss times truss_count at its lowest, less flowers at their highest); "
-                               "raise foliage[].count or truss_count, or lower the fruit counts or flowers");
+                               "raise foliage[].count or truss_count, or lower the fruit counts or flowers" +
+                               (mesh_plants ? "; a foliage[].mesh plant holds one at each of its group's truss_points, none where the group lists none" : ""));
         }
     }
     if (spec.sensor.stereo_depth && !spec.camera.realsense) {

@@ -25,6 +25,15 @@ OutputSpec ReadOutput(const SpecReader& r, const YAML::Node& node);
 std::vector<FruitSpec> ReadFruit(const SpecReader& r, const YAML::Node& list);
 std::vector<FoliageSpec> ReadFoliage(const SpecReader& r, const YAML::Node& list);
 
+// scene_meshes_section.cpp, with the readers of the mesh files that are not fruit
+std::vector<SceneMeshSpec> ReadSceneMeshes(const SpecReader& r, const YAML::Node& list);
+// A map's `mesh`, `scale` and `up_axis` (foliage[], scene_meshes[]).
+SceneMeshFile ReadMeshFile(const SpecReader& r, const SpecMap& m);
+// The file `as_written` (relative to the spec's folder), which must exist; else fails at
+// `named_at`, its message starting with `line` (a library line's place, or "").
+std::filesystem::path ExistingFile(const SpecReader& r, const YAML::Node& named_at, const std::string& as_written,
+                                   const std::string& what, const std::string& line = "");
+
 // spec_override.cpp: puts one override into this file's tree.
 void ApplyOverride(SpecReader& r, const YAML::Node& root, const SpecOverride& o);
 
