@@ -51,7 +51,8 @@ void Transform(Mesh& mesh, const Eigen::Isometry3f& t) {
 // A mesh file that is not fruit, in metres and Z-up: its spec's scale, then with up_axis: y a
 // quarter turn about +X that takes +Y to +Z.
 Eigen::Affine3f FileTransform(const SceneMeshFile& f) {
-    Eigen::Affine3f t(Eigen::Scaling(static_cast<float>(f.scale)));
+    Eigen::Affine3f t = Eigen::Affine3f::Identity();
+    t.scale(static_cast<float>(f.scale));
     if (f.y_up) t.prerotate(Eigen::AngleAxisf(static_cast<float>(std::numbers::pi / 2), Eigen::Vector3f::UnitX()));
     return t;
 }
@@ -67,7 +68,7 @@ Mesh Subdivided(const Mesh& mesh, float max_edge_m) {
         const Eigen::Vector3f& c = mesh.positions[t[2]];
         const float longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
         const int n = std::max(1, static_cast<int>(std::ceil(longest / max_edge_m)));
-        const auto at = [&](int i, int j) { return a + (b - a) * (float(i) / n) + (c - a) * (float(j) / n); };
+        const auto at = [&](int i, int j) -> Eigen::Vector3f { return a + (b - a) * (float(i) / n) + (c - a) * (float(j) / n); };
         for (int i = 0; i < n; ++i) {
             for (int j = 0; i + j < n; ++j) {
                 const int base = static_cast<int>(out.positions.size());

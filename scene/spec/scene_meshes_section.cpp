@@ -1,6 +1,6 @@
 // `scene_meshes`: mesh files placed once in the world (greenhouse gutters, tables, whole scene
 // files), and the mesh keys they share with foliage[].mesh.
-#include <cmath>
+#include <iterator>
 #include <numbers>
 
 #include "scene/spec/spec_sections.h"
