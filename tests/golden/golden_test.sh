@@ -20,6 +20,7 @@ cases=(
     scenes/cluttered.yaml:2
     scenes/foliage.yaml:2
     scenes/foliage_cards.yaml:2
+    scenes/greenhouse_bench.yaml:2
     scenes/randomised.yaml:2
     scenes/paper/train.yaml:2
     scenes/paper/test.yaml:2
