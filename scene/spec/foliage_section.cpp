@@ -1,4 +1,4 @@
-// `foliage`: groups of procedural strawberry plants.
+// `foliage`: groups of procedural strawberry plants, or of a plant mesh file (foliage[].mesh).
 #include "scene/spec/spec_sections.h"
 
 #include <algorithm>
