@@ -360,7 +360,6 @@ void RayCaster::CastRows() {
     }
 }
 
-
 void FilterOcclusion(cv::Mat& occlusion, const cv::Mat& instance_ids, const cv::Mat& depth_m) {
     BERRYSYNTH_CHECK(occlusion.type() == CV_8U && instance_ids.type() == CV_16U && depth_m.type() == CV_32F);
     constexpr int kRadius = 2;  // 5x5
