@@ -48,6 +48,10 @@ torch::Tensor NormaliseOrientation(const torch::Tensor& raw);
 torch::Tensor AugmentBatch(const torch::Tensor& x, const torch::Tensor& mask,
                            const Augmentation& a);
 
+// Writes `archive` to `path` through a temporary file and a rename, so that a stop never leaves
+// half a file there; throws Error (I/O) "PATH: cannot write the WHAT: ...".
+void SaveArchive(torch::serialize::OutputArchive& archive, const std::filesystem::path& path, const std::string& what);
+
 struct OrientationModel::Impl {
     explicit Impl(const ModelConfig& config) : net(config) {}
     OrientationNet net;

@@ -247,19 +247,27 @@ int64_t OrientationModel::ParameterCount() const {
     return n;
 }
 
-void OrientationModel::Save(const fs::path& path) const {
+void SaveArchive(torch::serialize::OutputArchive& archive, const fs::path& path, const std::string& what) {
     const fs::path tmp = path.string() + ".tmp";
     try {
-        torch::serialize::OutputArchive archive;
-        impl_->net->save(archive);
-        archive.write(kMetadataKey, c10::IValue(InfoToJson(info_).dump()));
         archive.save_to(tmp.string());
     } catch (const c10::Error& e) {
-        ThrowIo(path.string() + ": cannot write the model: " + e.what_without_backtrace());
+        ThrowIo(path.string() + ": cannot write the " + what + ": " + e.what_without_backtrace());
     }
     std::error_code ec;
     fs::rename(tmp, path, ec);
-    if (ec) ThrowIo(path.string() + ": cannot write the model: " + ec.message());
+    if (ec) ThrowIo(path.string() + ": cannot write the " + what + ": " + ec.message());
+}
+
+void OrientationModel::Save(const fs::path& path) const {
+    torch::serialize::OutputArchive archive;
+    try {
+        impl_->net->save(archive);
+        archive.write(kMetadataKey, c10::IValue(InfoToJson(info_).dump()));
+    } catch (const c10::Error& e) {
+        ThrowIo(path.string() + ": cannot write the model: " + e.what_without_backtrace());
+    }
+    SaveArchive(archive, path, "model");
 }
 
 OrientationModel OrientationModel::Load(const fs::path& path) {

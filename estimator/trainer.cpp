@@ -176,9 +176,9 @@ json Fingerprint(const ModelConfig& c, const TrainOptions& o, const SampleSet& s
 
 void SaveCheckpoint(const fs::path& path, OrientationNet& net, torch::optim::Adam& optimizer,
                     const LoopState& st, const json& fingerprint) {
-    const fs::path tmp = path.string() + ".tmp";
+    torch::serialize::OutputArchive archive;
     try {
-        torch::serialize::OutputArchive archive, net_archive, optimizer_archive;
+        torch::serialize::OutputArchive net_archive, optimizer_archive;
         net->save(net_archive);
         archive.write("net", net_archive);
         optimizer.save(optimizer_archive);
@@ -200,13 +200,10 @@ void SaveCheckpoint(const fs::path& path, OrientationNet& net, torch::optim::Ada
                             {"order", st.order},
                             {"order_rng", order_rng.str()}};
         archive.write("state", c10::IValue(state.dump()));
-        archive.save_to(tmp.string());
     } catch (const c10::Error& e) {
         ThrowIo(path.string() + ": cannot write the checkpoint: " + e.what_without_backtrace());
     }
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) ThrowIo(path.string() + ": cannot write the checkpoint: " + ec.message());
+    SaveArchive(archive, path, "checkpoint");
 }
 
 // Restores `net`, `optimizer`, torch's generator and `st` from the checkpoint at `path`.

@@ -19,20 +19,11 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-json ReadJson(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return json::parse(s.str());
-}
-
-std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
-
 // `frames` frames of one of the paper's test specs (six berries each, ideal depth) in DIR/NAME.
 fs::path Render(const fs::path& dir, int frames, const std::string& spec = "test.yaml",
                 const std::string& name = "data") {
     const fs::path data = dir / name;
-    const CommandResult r = RunBerrysynth("render scenes/paper/" + spec + " -o " + Q(data) +
+    const CommandResult r = RunBerrysynth("render scenes/paper/" + spec + " -o " + Quoted(data) +
                                           " -n " + std::to_string(frames) + " -q");
     EXPECT_EQ(r.exit_code, 0) << r.output;
     return data;
@@ -41,7 +32,7 @@ fs::path Render(const fs::path& dir, int frames, const std::string& spec = "test
 // A small, briefly trained RGB-D model: what it predicts matters less than that it is one model.
 fs::path TinyModel(const fs::path& dir, const fs::path& data, const std::string& extra = "") {
     const fs::path model = dir / "m.pt";
-    const CommandResult r = RunBerrysynth("train " + Q(data) + " -o " + Q(model) +
+    const CommandResult r = RunBerrysynth("train " + Quoted(data) + " -o " + Quoted(model) +
                                           " --modality rgbd --epochs 1 --width 0.0625 "
                                           "--input-size 32 --threads 1 -q " + extra);
     EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -57,8 +48,8 @@ TEST(EstimatorDeployTest, EvalAndPredictGiveTheSameVectorForTheSameBox) {
     std::map<std::string, json> eval;
     for (const std::string reference : {"box", "mask"}) {
         const fs::path out = dir / ("eval_" + reference);
-        const CommandResult r = RunBerrysynth("eval " + Q(model) + " " + Q(frame) + " -o " +
-                                              Q(out) + " --threads 1 -q --depth-reference " +
+        const CommandResult r = RunBerrysynth("eval " + Quoted(model) + " " + Quoted(frame) + " -o " +
+                                              Quoted(out) + " --threads 1 -q --depth-reference " +
                                               reference);
         ASSERT_EQ(r.exit_code, 0) << r.output;
         EXPECT_EQ(ReadJson(out / "metrics.json")["depth_reference"], reference);
@@ -76,9 +67,9 @@ TEST(EstimatorDeployTest, EvalAndPredictGiveTheSameVectorForTheSameBox) {
     ASSERT_GE(boxes.size(), 3u);
     std::ofstream(dir / "boxes.json") << boxes.dump();
     const CommandResult predict = RunBerrysynth(
-        "predict " + Q(model) + " --rgb " + Q(frame / "rgb/000000.png") + " --depth " +
-        Q(frame / "depth/000000.png") + " --boxes " + Q(dir / "boxes.json") + " -o " +
-        Q(dir / "predicted.json"));
+        "predict " + Quoted(model) + " --rgb " + Quoted(frame / "rgb/000000.png") + " --depth " +
+        Quoted(frame / "depth/000000.png") + " --boxes " + Quoted(dir / "boxes.json") + " -o " +
+        Quoted(dir / "predicted.json"));
     ASSERT_EQ(predict.exit_code, 0) << predict.output;
     const json predicted = ReadJson(dir / "predicted.json");
     ASSERT_EQ(predicted.size(), boxes.size());
@@ -140,7 +131,7 @@ TEST(EstimatorDeployTest, JitteredBoxesAreDeterministicAndDropsMatchACount) {
     for (const std::string run : {"a", "b", "c"}) {
         const fs::path out = dir / ("eval_" + run);
         const CommandResult r =
-            RunBerrysynth("eval " + Q(model) + " " + Q(data) + " -o " + Q(out) + " --threads 1" +
+            RunBerrysynth("eval " + Quoted(model) + " " + Quoted(data) + " -o " + Quoted(out) + " --threads 1" +
                           (run == "c" ? " --jitter-seed 2" : ""));
         ASSERT_EQ(r.exit_code, 0) << r.output;
         metrics.push_back(ReadJson(out / "metrics.json"));
@@ -195,7 +186,7 @@ TEST(EstimatorDeployTest, TrainResumedAfterKillNineEqualsAnUninterruptedRun) {
     const fs::path whole = dir / "whole.pt", stopped = dir / "stopped.pt";
     const fs::path checkpoint = stopped.string() + ".checkpoint";
     const CommandResult uninterrupted =
-        RunBerrysynth("train " + Q(data) + " -o " + Q(whole) + options);
+        RunBerrysynth("train " + Quoted(data) + " -o " + Quoted(whole) + options);
     ASSERT_EQ(uninterrupted.exit_code, 0) << uninterrupted.output;
     EXPECT_FALSE(fs::exists(whole.string() + ".checkpoint"));  // removed once the model is written
     const std::map<int, std::string> whole_epochs = EpochLines(uninterrupted.output);
@@ -203,9 +194,9 @@ TEST(EstimatorDeployTest, TrainResumedAfterKillNineEqualsAnUninterruptedRun) {
 
     // kill -9 as soon as the first checkpoint is there.
     const CommandResult killed = RunShell(
-        "cd " + Q(SourceDir()) + " && { " + Q(BerrysynthBinary()) + " train " + Q(data) + " -o " +
-        Q(stopped) + options + " > " + Q(dir / "killed.log") + " 2>&1 & pid=$!; while [ ! -e " +
-        Q(checkpoint) + " ] && kill -0 $pid 2>/dev/null; do sleep 0.01; done; kill -9 $pid; " +
+        "cd " + Quoted(SourceDir()) + " && { " + Quoted(BerrysynthBinary()) + " train " + Quoted(data) + " -o " +
+        Quoted(stopped) + options + " > " + Quoted(dir / "killed.log") + " 2>&1 & pid=$!; while [ ! -e " +
+        Quoted(checkpoint) + " ] && kill -0 $pid 2>/dev/null; do sleep 0.01; done; kill -9 $pid; " +
         "wait $pid; echo status $?; }");
     ASSERT_NE(killed.output.find("status 137"), std::string::npos)
         << killed.output << Slurp(dir / "killed.log");
@@ -213,17 +204,17 @@ TEST(EstimatorDeployTest, TrainResumedAfterKillNineEqualsAnUninterruptedRun) {
     ASSERT_FALSE(fs::exists(stopped)) << "the training ended before it was killed";
 
     // The checkpoint is not overwritten by mistake, nor continued with other options.
-    const CommandResult refused = RunBerrysynth("train " + Q(data) + " -o " + Q(stopped) + options);
+    const CommandResult refused = RunBerrysynth("train " + Quoted(data) + " -o " + Quoted(stopped) + options);
     EXPECT_EQ(refused.exit_code, 2) << refused.output;
     EXPECT_NE(refused.output.find("--resume continues it"), std::string::npos) << refused.output;
     const CommandResult other =
-        RunBerrysynth("train " + Q(data) + " -o " + Q(stopped) + options + " --resume --lr 0.002");
+        RunBerrysynth("train " + Quoted(data) + " -o " + Quoted(stopped) + options + " --resume --lr 0.002");
     EXPECT_EQ(other.exit_code, 2) << other.output;
     EXPECT_NE(other.output.find("the checkpoint was made with lr 0.001"), std::string::npos)
         << other.output;
 
     const CommandResult resumed =
-        RunBerrysynth("train " + Q(data) + " -o " + Q(stopped) + options + " --resume");
+        RunBerrysynth("train " + Quoted(data) + " -o " + Quoted(stopped) + options + " --resume");
     ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
     std::smatch after;
     ASSERT_TRUE(std::regex_search(resumed.output, after, std::regex(R"(resumed after epoch (\d))")))
@@ -241,9 +232,9 @@ TEST(EstimatorDeployTest, TrainResumedAfterKillNineEqualsAnUninterruptedRun) {
     std::string vectors[2];
     for (int k = 0; k < 2; ++k) {
         const CommandResult p = RunBerrysynth(
-            "predict " + Q(k == 0 ? whole : stopped) + " --rgb " + Q(data / "rgb/000000.png") +
-            " --depth " + Q(data / "depth/000000.png") + " --boxes " +
-            Q(data / "annotations.json"));
+            "predict " + Quoted(k == 0 ? whole : stopped) + " --rgb " + Quoted(data / "rgb/000000.png") +
+            " --depth " + Quoted(data / "depth/000000.png") + " --boxes " +
+            Quoted(data / "annotations.json"));
         ASSERT_EQ(p.exit_code, 0) << p.output;
         vectors[k] = p.output;
     }

@@ -6,7 +6,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
-#include <sstream>
 
 #include "tests/test_paths.h"
 #include "tests/tools/cli.h"
@@ -17,26 +16,17 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-json ReadJson(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return json::parse(s.str());
-}
-
-std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
-
 TEST(EstimatorSmokeTest, RenderTrainEvalPredict) {
     const fs::path dir = ScratchDir();
     const fs::path data = dir / "data", model = dir / "model.pt", eval = dir / "eval";
     // 50 frames of 6 berries: about 300 crops.
     const CommandResult render =
-        RunBerrysynth("render scenes/paper/train.yaml -o " + Q(data) + " -n 50 --seed 7 -q");
+        RunBerrysynth("render scenes/paper/train.yaml -o " + Quoted(data) + " -n 50 --seed 7 -q");
     ASSERT_EQ(render.exit_code, 0) << render.output;
 
     // One thread: ctest runs tests side by side, and two OpenMP threads on a busy core collapse.
     const CommandResult train =
-        RunBerrysynth("train " + Q(data) + " -o " + Q(model) +
+        RunBerrysynth("train " + Quoted(data) + " -o " + Quoted(model) +
                       " --modality rgbd --epochs 4 --patience 10 --threads 1 --seed 3");
     ASSERT_EQ(train.exit_code, 0) << train.output;
     const std::regex epoch_line(
@@ -52,7 +42,7 @@ TEST(EstimatorSmokeTest, RenderTrainEvalPredict) {
     ASSERT_TRUE(fs::is_regular_file(model));
 
     const CommandResult evaluation =
-        RunBerrysynth("eval " + Q(model) + " " + Q(data) + " -o " + Q(eval) + " --threads 1");
+        RunBerrysynth("eval " + Quoted(model) + " " + Quoted(data) + " -o " + Quoted(eval) + " --threads 1");
     ASSERT_EQ(evaluation.exit_code, 0) << evaluation.output;
     const json metrics = ReadJson(eval / "metrics.json");
     for (const char* key :
@@ -88,9 +78,9 @@ TEST(EstimatorSmokeTest, RenderTrainEvalPredict) {
     ASSERT_FALSE(boxes.empty());
     std::ofstream(dir / "boxes.json") << boxes.dump();
     const CommandResult predict =
-        RunBerrysynth("predict " + Q(model) + " --rgb " + Q(data / "rgb/000000.png") + " --depth " +
-                      Q(data / "depth/000000.png") + " --boxes " + Q(dir / "boxes.json") + " -o " +
-                      Q(dir / "predicted.json"));
+        RunBerrysynth("predict " + Quoted(model) + " --rgb " + Quoted(data / "rgb/000000.png") + " --depth " +
+                      Quoted(data / "depth/000000.png") + " --boxes " + Quoted(dir / "boxes.json") + " -o " +
+                      Quoted(dir / "predicted.json"));
     ASSERT_EQ(predict.exit_code, 0) << predict.output;
     const json predicted = ReadJson(dir / "predicted.json");
     ASSERT_EQ(predicted.size(), boxes.size());
@@ -103,13 +93,13 @@ TEST(EstimatorSmokeTest, RenderTrainEvalPredict) {
 TEST(EstimatorSmokeTest, BadInputsExitTwo) {
     const fs::path dir = ScratchDir();
     const CommandResult missing =
-        RunBerrysynth("train " + Q(dir / "nothing") + " -o " + Q(dir / "m.pt"));
+        RunBerrysynth("train " + Quoted(dir / "nothing") + " -o " + Quoted(dir / "m.pt"));
     EXPECT_EQ(missing.exit_code, 2) << missing.output;
-    EXPECT_EQ(RunBerrysynth("train " + Q(dir) + " -o m.pt --input-size 70").exit_code, 1);
-    EXPECT_EQ(RunBerrysynth("train " + Q(dir) + " -o m.pt --modality depth").exit_code, 1);
+    EXPECT_EQ(RunBerrysynth("train " + Quoted(dir) + " -o m.pt --input-size 70").exit_code, 1);
+    EXPECT_EQ(RunBerrysynth("train " + Quoted(dir) + " -o m.pt --modality depth").exit_code, 1);
     std::ofstream(dir / "junk.pt") << "junk";
     const CommandResult junk =
-        RunBerrysynth("eval " + Q(dir / "junk.pt") + " " + Q(dir) + " -o " + Q(dir / "e"));
+        RunBerrysynth("eval " + Quoted(dir / "junk.pt") + " " + Quoted(dir) + " -o " + Quoted(dir / "e"));
     EXPECT_EQ(junk.exit_code, 2) << junk.output;
     EXPECT_NE(junk.output.find("junk.pt: cannot read the model"), std::string::npos) << junk.output;
 }

@@ -15,19 +15,7 @@ namespace {
 
 using testing::AxisFrame;
 using testing::SphereAsset;
-
-// A square facing the camera (normal -Z) at z = 0 in its own frame, grey.
-std::shared_ptr<const scene::Asset> Square(double half_size_m, uint32_t id, float grey) {
-    scene::Asset a;
-    a.id = id;
-    a.name = "test:square";
-    const float h = static_cast<float>(half_size_m);
-    a.mesh.positions = {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}};
-    a.mesh.normals.assign(4, Eigen::Vector3f(0, 0, -1));
-    a.mesh.colors.assign(4, Eigen::Vector3f(grey, grey, grey));
-    a.mesh.triangles = {{0, 2, 1}, {0, 3, 2}};
-    return std::make_shared<const scene::Asset>(std::move(a));
-}
+using testing::SquareAsset;
 
 scene::Instance At(std::shared_ptr<const scene::Asset> asset, const Eigen::Vector3d& p, uint16_t id,
                    scene::Category category = scene::Category::kOther) {
@@ -39,15 +27,20 @@ scene::Instance At(std::shared_ptr<const scene::Asset> asset, const Eigen::Vecto
     return inst;
 }
 
+// `frame` on a black sky, lit by a uniform ambient term of `ambient` alone.
+scene::FrameDescription AmbientOnly(scene::FrameDescription frame, float ambient) {
+    frame.background = {0, 0, 0};
+    frame.ambient_sky = frame.ambient_ground = {ambient, ambient, ambient};
+    frame.lights.clear();
+    return frame;
+}
+
 // A white square whose left edge runs through the middle of a pixel column, on a black sky,
 // lit only by a uniform ambient term.
 scene::FrameDescription EdgeFrame() {
-    scene::FrameDescription frame = AxisFrame(81, 61, 100);
-    frame.background = {0, 0, 0};
-    frame.ambient_sky = frame.ambient_ground = {1, 1, 1};
-    frame.lights.clear();
+    scene::FrameDescription frame = AmbientOnly(AxisFrame(81, 61, 100), 1);
     // At z = 1 a pixel is 1 cm; the square's left edge at x = 0.06 m runs through pixel 46's centre.
-    frame.instances.push_back(At(Square(0.25, 1, 1.0f), {0.31, 0, 1}, 1));
+    frame.instances.push_back(At(SquareAsset(0.25, 1, 1.0f), {0.31, 0, 1}, 1));
     return frame;
 }
 
@@ -88,13 +81,10 @@ TEST(QualityTest, AntialiasingBlendsTheSilhouetteAndLeavesTheLabelsAsTheRayCastS
 // (4 rays and the filter) lies near 64 unfiltered rays'.
 TEST(QualityTest, AmbientOcclusionDarkensTheCoveredFloorAndNotTheOpen) {
     Renderer renderer(2);
-    scene::FrameDescription frame = AxisFrame(161, 121, 150);
-    frame.background = {0, 0, 0};
-    frame.ambient_sky = frame.ambient_ground = {0.6f, 0.6f, 0.6f};
-    frame.lights.clear();
+    scene::FrameDescription frame = AmbientOnly(AxisFrame(161, 121, 150), 0.6f);
     // The camera looks along +Z at a floor facing it at z = 0.5 (the floor's "up" is -Z), a ball
     // of radius 3 cm 2 cm in front of it, seen off its centre so that the floor beside it shows.
-    frame.instances.push_back(At(Square(0.5, 2, 0.5f), {0, 0, 0.5}, 2, scene::Category::kGround));
+    frame.instances.push_back(At(SquareAsset(0.5, 2, 0.5f), {0, 0, 0.5}, 2, scene::Category::kGround));
     frame.instances.push_back(At(SphereAsset(0.03, 24, 32, 1), {0.06, 0, 0.45}, 1));
     const RenderedFrame open = renderer.Render(frame);
     frame.quality.occlusion_rays = 4;
@@ -114,7 +104,7 @@ TEST(QualityTest, AmbientOcclusionDarkensTheCoveredFloorAndNotTheOpen) {
     const double mean_error = cv::mean(difference)[1];
     EXPECT_LT(mean_error, 2.0) << "mean |4 rays filtered - 64 rays| in 8-bit sRGB";
     const cv::Mat ball = open.instance_ids == 1;
-    EXPECT_LT(cv::mean(cheap.color_bgr, ball)[1], cv::mean(open.color_bgr, ball)[1]) << "the ball's underside faces the floor";
+    EXPECT_LT(cv::mean(cheap.color_bgr, ball)[1], cv::mean(open.color_bgr, ball)[1]) << "the ball's rim, 2 cm from the floor";
     EXPECT_EQ(cv::norm(cheap.instance_ids != open.instance_ids, cv::NORM_L1), 0);
 }
 
@@ -122,14 +112,11 @@ TEST(QualityTest, AmbientOcclusionDarkensTheCoveredFloorAndNotTheOpen) {
 // stripes blur and the square's edge stays sharp.
 TEST(QualityTest, DefocusBlursWhatIsOutOfFocusAndKeepsTheFocusSharp) {
     Renderer renderer(2);
-    scene::FrameDescription frame = AxisFrame(161, 121, 200);
-    frame.background = {0, 0, 0};
-    frame.ambient_sky = frame.ambient_ground = {1, 1, 1};
-    frame.lights.clear();
+    scene::FrameDescription frame = AmbientOnly(AxisFrame(161, 121, 200), 1);
     for (int i = 0; i < 12; ++i) {
-        frame.instances.push_back(At(Square(0.025, 10 + i, i % 2 ? 0.9f : 0.05f), {-0.55 + 0.05 * i, 0, 1.2}, static_cast<uint16_t>(10 + i)));
+        frame.instances.push_back(At(SquareAsset(0.025, 10 + i, i % 2 ? 0.9f : 0.05f), {-0.55 + 0.05 * i, 0, 1.2}, static_cast<uint16_t>(10 + i)));
     }
-    frame.instances.push_back(At(Square(0.03, 2, 1.0f), {0.06, 0.0, 0.3}, 2));
+    frame.instances.push_back(At(SquareAsset(0.03, 2, 1.0f), {0.06, 0.0, 0.3}, 2));
     frame.color_sensor = scene::ColorSensor{};
     const RenderedFrame sharp = renderer.Render(frame);
     // The wall's discs: radius 200 * 0.04 * |1/0.3 - 1/1.2| / 2 = 10 px; the square's: none.

@@ -20,6 +20,7 @@ namespace {
 
 using testing::AxisFrame;
 using testing::SphereAsset;
+using testing::SquareAsset;
 
 scene::Instance At(std::shared_ptr<const scene::Asset> asset, const Eigen::Vector3d& p, uint16_t id,
                    const Eigen::Matrix3d& r = Eigen::Matrix3d::Identity()) {
@@ -267,20 +268,6 @@ TEST(RendererTest, ColourIsLitAndBackgroundIsSky) {
     EXPECT_GT(corner[0], corner[2]);      // blue-ish sky: B above R
 }
 
-// A square facing the camera (normal -Z) at z = 0 in its own frame, as a ground-category
-// instance: it receives shadows and casts none.
-std::shared_ptr<const scene::Asset> Wall(double half_size_m, uint32_t id) {
-    scene::Asset a;
-    a.id = id;
-    a.name = "test:wall";
-    const float h = static_cast<float>(half_size_m);
-    a.mesh.positions = {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}};
-    a.mesh.normals.assign(4, Eigen::Vector3f(0, 0, -1));
-    a.mesh.colors.assign(4, Eigen::Vector3f(0.5f, 0.5f, 0.5f));
-    a.mesh.triangles = {{0, 2, 1}, {0, 3, 2}};
-    return std::make_shared<const scene::Asset>(std::move(a));
-}
-
 // A ball between the light and a wall at z = 0.5 darkens the wall where the ray from the light
 // through the ball's centre meets it (directional: along the light; point: from its position),
 // and nowhere else; `shadows: false` and the ray cast's depth and ids are unaffected.
@@ -303,7 +290,7 @@ TEST(RendererTest, LightsCastShadowsWhereTheGeometrySays) {
         scene::FrameDescription frame = AxisFrame();
         frame.lights = {light};
         frame.instances.push_back(At(SphereAsset(0.03, 32, 48, 1), ball, 1));
-        scene::Instance wall = At(Wall(0.5, 2), {0, 0, wall_z}, 2);
+        scene::Instance wall = At(SquareAsset(0.5, 2), {0, 0, wall_z}, 2);  // ground: receives shadows, casts none
         wall.category = scene::Category::kGround;
         frame.instances.push_back(wall);
         const RenderedFrame lit = renderer.Render(frame);
@@ -326,10 +313,10 @@ TEST(RendererTest, LightsCastShadowsWhereTheGeometrySays) {
     }
 }
 
-// A square of 2 * half_size_m facing the camera like Wall(), its uvs over the whole of a 16x16
+// A square of 2 * half_size_m facing the camera like SquareAsset(), its uvs over the whole of a 16x16
 // texture whose left half (u < 0.5, the image's left) is transparent; null `texture` for none.
 std::shared_ptr<const scene::Asset> HalfCard(double half_size_m, uint32_t id, bool texture) {
-    scene::Asset a = *Wall(half_size_m, id);
+    scene::Asset a = *SquareAsset(half_size_m, id);
     a.mesh.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     a.mesh.colors.assign(4, Eigen::Vector3f(0.1f, 0.5f, 0.1f));
     if (texture) {
@@ -353,7 +340,7 @@ TEST(RendererTest, AlphaCardIsHitOnlyWhereItsTextureCovers) {
     for (const bool textured : {true, false}) {
         scene::FrameDescription frame = AxisFrame();
         frame.instances.push_back(At(HalfCard(0.1, textured ? 11 : 12, textured), {0, 0, 0.4}, 1));
-        scene::Instance wall = At(Wall(0.5, 13), {0, 0, 0.6}, 2);
+        scene::Instance wall = At(SquareAsset(0.5, 13), {0, 0, 0.6}, 2);
         wall.category = scene::Category::kGround;
         frame.instances.push_back(wall);
         const RenderedFrame out = renderer.Render(frame);
@@ -389,7 +376,7 @@ TEST(RendererTest, ShadowRaysPassTheHolesOfTexturesAndNotTheGround) {
         scene::Instance card = At(HalfCard(0.05, c.textured ? 21 : 22, c.textured), {0, 0, 0.3}, 1);
         card.category = c.category;
         frame.instances.push_back(card);
-        scene::Instance wall = At(Wall(0.5, 23), {0, 0, 0.5}, 2);
+        scene::Instance wall = At(SquareAsset(0.5, 23), {0, 0, 0.5}, 2);
         wall.category = scene::Category::kGround;
         frame.instances.push_back(wall);
         const RenderedFrame lit = renderer.Render(frame);

@@ -42,6 +42,18 @@ std::shared_ptr<const scene::Asset> SphereAsset(double radius, int rings, int se
     return std::make_shared<const scene::Asset>(std::move(a));
 }
 
+std::shared_ptr<const scene::Asset> SquareAsset(double half_size_m, uint32_t id, float grey) {
+    scene::Asset a;
+    a.id = id;
+    a.name = "test:square";
+    const float h = static_cast<float>(half_size_m);
+    a.mesh.positions = {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}};
+    a.mesh.normals.assign(4, Eigen::Vector3f(0, 0, -1));
+    a.mesh.colors.assign(4, Eigen::Vector3f(grey, grey, grey));
+    a.mesh.triangles = {{0, 2, 1}, {0, 3, 2}};
+    return std::make_shared<const scene::Asset>(std::move(a));
+}
+
 scene::FrameDescription AxisFrame(int width, int height, double f) {
     scene::FrameDescription frame;
     frame.camera.width = width;

@@ -25,4 +25,8 @@ CommandResult RunBerrysynth(const std::string& args) {
     return RunShell("cd '" + SourceDir().string() + "' && '" + BerrysynthBinary().string() + "' " + args);
 }
 
+std::string Quoted(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
+
+nlohmann::json ReadJson(const std::filesystem::path& path) { return nlohmann::json::parse(Slurp(path)); }
+
 }  // namespace berrysynth::testing

@@ -1,6 +1,8 @@
 // Runs the real berrysynth binary, as a user would, and captures what it prints.
 #pragma once
 
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace berrysynth::testing {
@@ -13,5 +15,9 @@ struct CommandResult {
 // `args` is appended to the binary's path and run through the shell.
 CommandResult RunBerrysynth(const std::string& args);
 CommandResult RunShell(const std::string& command);
+// `path` in single quotes, for a command line.
+std::string Quoted(const std::filesystem::path& path);
+// The JSON file's contents (a parse error if it cannot be read).
+nlohmann::json ReadJson(const std::filesystem::path& path);
 
 }  // namespace berrysynth::testing
