@@ -351,7 +351,9 @@ vec3 Shade(uvec4 g, vec2 at, ivec2 px) {
         float dd = ndh * ndh * (a2 - 1.0) + 1.0;
         float ggx = a2 / (kPi * dd * dd);
         float vis = 1.0 / ((ndl * (1.0 - k) + k) * (ndv * (1.0 - k) + k) * 4.0);
-        float fresnel = specular + (1.0 - specular) * pow(1.0 - max(dot(h, v), 0.0), 5.0);
+        // Clamped both ways: dot(h, v) can round to just above 1, and pow of a negative base
+        // is undefined in GLSL (NaN on Mesa: black specks, or a crash in the colour sensor).
+        float fresnel = specular + (1.0 - specular) * pow(clamp(1.0 - dot(h, v), 0.0, 1.0), 5.0);
         // Times pi: radiance is scaled so that a white Lambert surface facing the light shows e.
         float spec = kPi * ggx * vis * fresnel;
         c += lit * e * ndl * (albedo * (1.0 - specular) + vec3(spec));
