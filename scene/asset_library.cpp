@@ -124,7 +124,9 @@ uint64_t Mix(uint64_t h, std::initializer_list<double> fields) {
 
 // Every field of the parameters, so equal berries share one cache entry and one name.
 uint64_t HashParams(const StrawberryParams& p) {
-    return Mix(SplitMix64(p.seed),
+    // calyx is mixed in only when false, so that the names of berries with a calyx stay those
+    // they had before the field existed.
+    return Mix(SplitMix64(p.seed ^ (p.calyx ? 0 : 0xca1c5ULL)),
                {static_cast<double>(p.shape), p.width_m, p.length_to_width, p.widest_point,
                 p.tip_exponent, p.shoulder_exponent, p.shoulder_plateau, p.calyx_cavity,
                 p.neck_band, p.ellipticity, p.lobe_amplitude, p.bend, p.noise_amplitude,
@@ -308,7 +310,7 @@ ProceduralFruit AssetLibrary::Procedural(const StrawberryParams& params) const {
                            {"widest_point", params.widest_point},
                            {"bend", params.bend},
                            {"achene_count", static_cast<double>(params.achene_count)},
-                           {"sepal_count", static_cast<double>(params.sepal_count)},
+                           {"sepal_count", params.calyx ? static_cast<double>(params.sepal_count) : 0.0},
                            {"body_width_m", params.width_m},
                            {"tip_exponent", params.tip_exponent},
                            {"shoulder_exponent", params.shoulder_exponent},

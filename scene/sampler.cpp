@@ -209,6 +209,7 @@ StrawberryParams SampleBerry(const ProceduralBerrySpec& p, Rng& rng) {
     SampleGiven(kLaterFields, p, rng, b);
     b.lod = p.lod.Sample(rng);
     if (!p.peduncle) b.peduncle_length_m = 0;
+    b.calyx = p.calyx;
     b.seed = rng.NextU64();
     return b;
 }

@@ -1089,7 +1089,7 @@ Strawberry GenerateStrawberry(const StrawberryParams& p) {
         fruit.Append(shell);
         berry.achene_centres.push_back(a.centre.cast<float>());
     }
-    fruit.Append(BuildCalyx(p, body, res));
+    if (p.calyx) fruit.Append(BuildCalyx(p, body, res));
 
     // Bend: shear the fruit sideways by beta * length * d^2, d the depth below the calyx as a
     // fraction of the length, so the calyx stays put and the tip swings out.

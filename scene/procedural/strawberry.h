@@ -104,6 +104,9 @@ struct StrawberryParams {
     SepalAttitude sepal_attitude = SepalAttitude::kSpreading;
     // Calyx radius / fruit radius [0.3, 1.6].
     double calyx_ratio = 1.0;
+    // false: no sepals, a bare body (as many downloaded berry meshes come); sepal_count,
+    // sepal_attitude and calyx_ratio then shape nothing.
+    bool calyx = true;
     // [0, 1]: 0 green, 0.35 white, 0.6 turning, 0.85 red, 1 dark red.
     double ripeness = 0.85;
     // The skin's colour varies around the ripeness colour as scene::JitterHsv (scene/color.h)

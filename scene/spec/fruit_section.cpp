@@ -92,6 +92,13 @@ ProceduralBerrySpec ReadProcedural(const SpecReader& r, const YAML::Node& node) 
             ReadBerryName(r, m, "sepal_attitude", kSepalAttitudeNames, "sepal attitude");
     }
     p.lod = m.Distribution("lod");
+    p.calyx = m.Bool("calyx");
+    for (const char* key : {"sepal_count", "sepal_attitude", "calyx_ratio"}) {
+        if (!p.calyx && m.Given(key)) {
+            r.Fail(m.Given(key), std::string("fruit[].procedural.") + key +
+                                     " shapes the sepals that calyx: false leaves out; keep one");
+        }
+    }
     p.peduncle = m.Bool("peduncle");
     p.picking_offset_m = m.Distribution("picking_offset_m");
     for (const char* key : {"peduncle_length_m", "peduncle_radius_m", "picking_offset_m"}) {

@@ -171,6 +171,7 @@ struct ProceduralBerrySpec {
         shoulder_tilt, tip_offset, hue_deg, saturation, value, achene_darkening;
     std::optional<NameChoice> achene_insertion, sepal_attitude;
     bool peduncle{};  // a fruit stalk, as its own instance
+    bool calyx{};     // sepals (false: a bare body)
     // Drawn per fruit: its peduncle's picking point, this far along the stalk from the calyx
     // (DATASET.md version 2); never beyond the shortest stalk the group can draw.
     Scalar picking_offset_m;

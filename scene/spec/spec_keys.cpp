@@ -191,6 +191,7 @@ constexpr Key kSpecKeys[] = {
     {"fruit[].procedural", "sepal_count", kScalar, {5, 12}},
     {"fruit[].procedural", "sepal_attitude", kName},  // or {choice, weights}
     {"fruit[].procedural", "calyx_ratio", kScalar, {0.3, 1.6}},
+    {"fruit[].procedural", "calyx", kBool, {}, "true"},
     {"fruit[].procedural", "lod", kScalar, kFraction, "0.3"},
     {"fruit[].procedural", "peduncle", kBool, {}, "true"},
     {"fruit[].procedural", "peduncle_length_m", kScalar, {0, 0.3}},

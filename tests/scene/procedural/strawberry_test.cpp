@@ -581,6 +581,20 @@ TEST(StrawberryTest, SepalsSitOnTopOfTheFruit) {
     }
 }
 
+TEST(StrawberryTest, WithoutCalyxTheBodyIsTheWholeFruitAndStemAndTipStay) {
+    StrawberryParams p = DefaultStrawberry(StrawberryShape::kConical);
+    p.achene_count = 0;
+    const Strawberry with = GenerateStrawberry(p);
+    p.calyx = false;
+    const Strawberry bare = GenerateStrawberry(p);
+    // With no achenes, the body is everything but the sepals.
+    EXPECT_GT(with.fruit.positions.size(), with.body_vertex_count);
+    EXPECT_EQ(bare.fruit.positions.size(), bare.body_vertex_count);
+    EXPECT_EQ(bare.body_vertex_count, with.body_vertex_count);
+    EXPECT_EQ(bare.stem, with.stem);
+    EXPECT_EQ(bare.tip, with.tip);
+}
+
 void ExpectBadInput(StrawberryParams p, const std::string& expected) {
     try {
         GenerateStrawberry(p);
