@@ -15,6 +15,7 @@ import sys
 import bpy
 import numpy as np
 from mathutils import Matrix, Vector
+from mathutils.kdtree import KDTree
 
 OUT = os.path.abspath(sys.argv[sys.argv.index("--") + 1] if "--" in sys.argv else "scenes/test/elsewhere")
 os.makedirs(OUT, exist_ok=True)
@@ -39,11 +40,11 @@ BERRIES = [
 # exponent k of the lower part (0.5 rounded, 1 a cone), heart dimple at the stem, cross-section squash.
 SHAPES = {
     "egg": dict(ts=0.38, k=0.55, dip=0.0, squash=0.0),
-    "heart": dict(ts=0.22, k=0.85, dip=0.10, squash=0.0),
-    "long": dict(ts=0.20, k=0.95, dip=0.03, squash=0.0),
-    "wedge": dict(ts=0.16, k=0.80, dip=0.02, squash=0.22),
+    "heart": dict(ts=0.24, k=0.70, dip=0.10, squash=0.0),
+    "long": dict(ts=0.22, k=0.75, dip=0.03, squash=0.0),
+    "wedge": dict(ts=0.18, k=0.70, dip=0.02, squash=0.22),
     "round": dict(ts=0.45, k=0.50, dip=0.05, squash=0.0),
-    "conical": dict(ts=0.26, k=0.80, dip=0.04, squash=0.0),
+    "conical": dict(ts=0.28, k=0.70, dip=0.04, squash=0.0),
 }
 
 
@@ -96,9 +97,9 @@ def paint_body(rng, w=512, h=256):
     mix = np.clip(0.65 * g + 0.35 * mott, 0, 1)[..., None]
     rgb = dark * (1 - mix) + light * mix
     if rng.random() < 0.5:  # whitish shoulders near the calyx
-        pale = np.array([0.95, 0.86, 0.68])
-        top = rng.uniform(0.72, 0.85)
-        a = np.clip((V - top) / 0.1, 0, 1) * (0.75 + 0.25 * np.sin(2 * np.pi * (5 * U + ph[2])))
+        pale = np.array([0.93, 0.76, 0.58])
+        top = rng.uniform(0.84, 0.9)
+        a = np.clip((V - top) / 0.08, 0, 1) * (0.45 + 0.25 * mott)
         rgb = rgb * (1 - a[..., None]) + pale * a[..., None]
     yellow = rng.random() < 0.6
     seed_col = np.array([0.88, 0.74, 0.28]) if yellow else np.array([0.22, 0.12, 0.05])
@@ -150,6 +151,49 @@ def apply_modifiers(obj):
         bpy.ops.object.modifier_apply(modifier=m.name)
 
 
+def canonical(obj):
+    """Rebuilds the mesh with its vertices sorted by position and its faces by vertex indices:
+    Blender's decimate leaves the same surface in a different vertex order from run to run."""
+    me = obj.data
+    co = [tuple(v.co) for v in me.vertices]
+    uvl = me.uv_layers.active.data
+    order = sorted(range(len(co)), key=lambda i: tuple(round(c, 7) for c in co[i]))
+    new = [0] * len(co)
+    for k, i in enumerate(order):
+        new[i] = k
+    faces = []
+    for p in me.polygons:
+        vs = [new[me.loops[li].vertex_index] for li in p.loop_indices]
+        uvs = [tuple(uvl[li].uv) for li in p.loop_indices]
+        r = vs.index(min(vs))
+        faces.append((vs[r:] + vs[:r], uvs[r:] + uvs[:r]))
+    faces.sort(key=lambda f: f[0])
+    m2 = bpy.data.meshes.new(me.name)
+    m2.from_pydata([co[i] for i in order], [], [f[0] for f in faces])
+    uv = m2.uv_layers.new(name="UVMap")
+    for p, (_, uvs) in zip(m2.polygons, faces):
+        for li, u in zip(p.loop_indices, uvs):
+            uv.data[li].uv = u
+        p.use_smooth = True
+    obj.data = m2
+    bpy.data.meshes.remove(me)
+
+
+def vertex_normals(me):
+    """Area-weighted vertex normals, summed in a fixed order."""
+    co = np.array([tuple(v.co) for v in me.vertices])
+    acc = np.zeros_like(co)
+    for p in me.polygons:
+        vs = list(p.vertices)
+        for j in range(1, len(vs) - 1):
+            a, b, c = vs[0], vs[j], vs[j + 1]
+            n = np.cross(co[b] - co[a], co[c] - co[a])
+            acc[a] += n
+            acc[b] += n
+            acc[c] += n
+    return acc / np.maximum(np.linalg.norm(acc, axis=1, keepdims=True), 1e-30)
+
+
 def build_body(rng, shape, W, L, noise, bend):
     """A UV sphere pushed onto the profile: stem at the origin, tip at -Z. Returns (obj, stem, tip)."""
     p = SHAPES[shape]
@@ -186,14 +230,23 @@ def build_body(rng, shape, W, L, noise, bend):
         tex = bpy.data.textures.new("bumps", "CLOUDS")
         tex.noise_scale = rng.uniform(0.0025, 0.004)
         tex.noise_depth = 2
-        d = obj.modifiers.new("displace", "DISPLACE")
-        d.texture = tex
-        d.texture_coords = "LOCAL"
-        d.strength = rng.uniform(0.0006, 0.0010)
-        d.mid_level = 0.5
-    apply_modifiers(obj)
+        strength = rng.uniform(0.0006, 0.0010)
+        # What a Displace modifier with this texture does (along the normal, mid level 0.5), done
+        # here because Blender 3.4's own vertex normals differ in their last bits from run to run.
+        nrm = vertex_normals(me)
+        for v, n in zip(me.vertices, nrm):
+            v.co = v.co + Vector(n) * (strength * (tex.evaluate(v.co)[3] - 0.5))
     stem = me.vertices[stem_i].co.copy()
     tip = me.vertices[tip_i].co.copy()
+    kd = KDTree(len(me.vertices))
+    for i, v in enumerate(me.vertices):
+        kd.insert(v.co, i)
+    kd.balance()
+    orig_uv = [[] for _ in me.vertices]
+    for li, loop in enumerate(me.loops):
+        uv = tuple(me.uv_layers.active.data[li].uv)
+        if uv not in orig_uv[loop.vertex_index]:
+            orig_uv[loop.vertex_index].append(uv)
     target = rng.randint(900, 2600) if noise else rng.randint(350, 2400)
     tris_now = sum(len(f.vertices) - 2 for f in me.polygons)
     if tris_now > target:
@@ -201,11 +254,21 @@ def build_body(rng, shape, W, L, noise, bend):
         dec.ratio = target / tris_now
     obj.modifiers.new("triangulate", "TRIANGULATE")
     apply_modifiers(obj)
+    # Blender's decimate puts its vertices at float positions that vary in the last bits from run
+    # to run: snapping each to the nearest vertex before decimation keeps the output reproducible.
+    # The same for its UVs: each corner takes the nearest of its vertex's UVs before decimation.
+    uvl = me.uv_layers.active.data
+    src = [kd.find(v.co) for v in me.vertices]
+    for p in me.polygons:
+        for li in p.loop_indices:
+            cur = Vector(uvl[li].uv)
+            uvl[li].uv = min(orig_uv[src[me.loops[li].vertex_index][1]], key=lambda u: (Vector(u) - cur).length)
+    for v, (co, _, _) in zip(me.vertices, src):
+        v.co = co
     # Decimation may collapse a pole inwards: the axis ends are the nearest vertices left.
     stem = min((v.co for v in me.vertices), key=lambda c: (c - stem).length).copy()
     tip = min((v.co for v in me.vertices), key=lambda c: (c - tip).length).copy()
-    for f in me.polygons:
-        f.use_smooth = True
+    canonical(obj)
     return obj, stem, tip
 
 
@@ -217,7 +280,7 @@ def build_calyx(rng, W, stem):
         bpy.ops.mesh.primitive_uv_sphere_add(segments=10, ring_count=5, radius=1.0)
         s = bpy.context.object
         sl = W * rng.uniform(0.3, 0.5)
-        sw = sl * rng.uniform(0.28, 0.42)
+        sw = sl * rng.uniform(0.4, 0.55)
         st = W * 0.012
         m = (Matrix.Translation(Vector((stem.x, stem.y, W * 0.02)))
              @ Matrix.Rotation(2 * math.pi * i / n + rng.uniform(-0.2, 0.2), 4, "Z")
@@ -241,6 +304,7 @@ def build_calyx(rng, W, stem):
     cal.name = "calyx"
     cal.modifiers.new("triangulate", "TRIANGULATE")
     apply_modifiers(cal)
+    canonical(cal)
     return cal
 
 
