@@ -175,6 +175,10 @@ def canonical(obj):
         for li, u in zip(p.loop_indices, uvs):
             uv.data[li].uv = u
         p.use_smooth = True
+    # Our own normals as custom normals: Blender's sum the faces' in parallel, in no fixed order.
+    m2.use_auto_smooth = True
+    m2.auto_smooth_angle = math.pi
+    m2.normals_split_custom_set_from_vertices([tuple(n) for n in vertex_normals(m2)])
     obj.data = m2
     bpy.data.meshes.remove(me)
 
@@ -256,13 +260,23 @@ def build_body(rng, shape, W, L, noise, bend):
     apply_modifiers(obj)
     # Blender's decimate puts its vertices at float positions that vary in the last bits from run
     # to run: snapping each to the nearest vertex before decimation keeps the output reproducible.
-    # The same for its UVs: each corner takes the nearest of its vertex's UVs before decimation.
+    # The same for its UVs: each corner takes the nearest of its vertex's UVs before decimation
+    # (one, or two on the seam); at a pole (one UV per face there) the one nearest to the mean of
+    # the face's other corners, which are exact by then.
     uvl = me.uv_layers.active.data
     src = [kd.find(v.co) for v in me.vertices]
+    cands = lambda li: orig_uv[src[me.loops[li].vertex_index][1]]
     for p in me.polygons:
         for li in p.loop_indices:
-            cur = Vector(uvl[li].uv)
-            uvl[li].uv = min(orig_uv[src[me.loops[li].vertex_index][1]], key=lambda u: (Vector(u) - cur).length)
+            if len(cands(li)) <= 2:
+                cur = Vector(uvl[li].uv)
+                uvl[li].uv = min(cands(li), key=lambda u: (Vector(u) - cur).length)
+    for p in me.polygons:
+        exact = [Vector(uvl[li].uv) for li in p.loop_indices if len(cands(li)) <= 2]
+        for li in p.loop_indices:
+            if len(cands(li)) > 2:
+                ref = sum(exact, Vector((0, 0))) / len(exact) if exact else Vector(uvl[li].uv)
+                uvl[li].uv = min(cands(li), key=lambda u: (abs(u[0] - ref[0]), u))
     for v, (co, _, _) in zip(me.vertices, src):
         v.co = co
     # Decimation may collapse a pole inwards: the axis ends are the nearest vertices left.
