@@ -99,6 +99,10 @@ std::string DepthReferenceName(DepthReference reference) {
     return reference == DepthReference::kBox ? "box" : "mask";
 }
 
+DepthReference ParseDepthReference(const std::string& name) {
+    return name == "mask" ? DepthReference::kFruitMask : DepthReference::kBox;
+}
+
 std::array<double, 4> JitterBox(const std::array<int, 4>& bbox, double fraction, uint64_t seed,
                                 int64_t annotation_id) {
     BERRYSYNTH_CHECK(fraction >= 0 && fraction < 0.5);

@@ -42,9 +42,11 @@ enum class DepthReference {
     kFruitMask,  // the median over the fruit's own pixels in the box (the ground-truth mask)
 };
 std::string DepthReferenceName(DepthReference reference);  // "box", "mask"
+DepthReference ParseDepthReference(const std::string& name);  // the CLI checks the name
 
-// How LoadSampleSet cuts each fruit's crop from its ground truth. Training uses the defaults;
-// eval measures the deployment path: kBox, as predict has nothing else, and jittered boxes.
+// How LoadSampleSet cuts each fruit's crop from its ground truth. Training uses the
+// annotations' boxes with either reference (train --depth-reference); eval measures the
+// deployment path: kBox, as predict has nothing else, and jittered boxes.
 struct BoxOptions {
     DepthReference depth_reference = DepthReference::kFruitMask;
     double jitter = 0;  // JitterBox's fraction; 0 keeps the annotation's box

@@ -50,9 +50,7 @@ Command AddEvalCommand(CLI::App& app) {
                 estimator::OrientationModel::Load(args->model);
             const estimator::ModelInfo& info = model.info();
             estimator::BoxOptions boxes;
-            boxes.depth_reference = args->depth_reference == "mask"
-                                        ? estimator::DepthReference::kFruitMask
-                                        : estimator::DepthReference::kBox;
+            boxes.depth_reference = estimator::ParseDepthReference(args->depth_reference);
             boxes.jitter_seed = args->jitter_seed;
             estimator::LoadStats stats;
             const estimator::SampleSet set = estimator::LoadSampleSet(

@@ -14,7 +14,7 @@ namespace berrysynth::tools {
 
 Command AddTrainCommand(CLI::App& app) {
     struct Args {
-        std::string dataset, model, modality = "rgbd";
+        std::string dataset, model, modality = "rgbd", depth_reference = "mask";
         estimator::ModelConfig config;
         estimator::TrainOptions train;
         estimator::SampleFilter filter;
@@ -80,6 +80,16 @@ Command AddTrainCommand(CLI::App& app) {
                   "Learn camera-frame labels directly instead of the crop ray's frame");
     sub->add_flag("--augment", args->train.augmentation.enabled,
                   "Brightness, tint, noise and crop jitter on training crops");
+    sub->add_option("--crop-jitter", args->train.augmentation.jitter,
+                    "With --augment: crops shifted by up to this fraction of their side and "
+                    "scaled by 1 +- it, as a detector's boxes are off")
+        ->check(CLI::Range(0.0, 0.3))
+        ->capture_default_str();
+    sub->add_option("--depth-reference", args->depth_reference,
+                    "Zero of the depth channel: over the fruit's ground-truth mask (mask), or the "
+                    "median depth in the box's central half, as predict has it (box)")
+        ->check(CLI::IsMember({"box", "mask"}))
+        ->capture_default_str();
     sub->add_option("--min-visib", args->filter.min_visib_fract,
                     "Skip fruit less visible than this (visib_fract)")
         ->check(CLI::Range(0.0, 1.0))
@@ -119,9 +129,10 @@ Command AddTrainCommand(CLI::App& app) {
             a.config.batch_norm = !a.no_batch_norm;
             a.config.ray_frame = !a.camera_frame;
             estimator::LoadStats stats;
-            // The annotations' boxes, depth centred on the fruit's mask (BoxOptions' defaults).
+            estimator::BoxOptions boxes;  // the annotations' boxes
+            boxes.depth_reference = estimator::ParseDepthReference(a.depth_reference);
             const estimator::SampleSet set = estimator::LoadSampleSet(
-                a.dataset, a.config, a.filter, estimator::BoxOptions{}, DefaultThreads(), &stats);
+                a.dataset, a.config, a.filter, boxes, DefaultThreads(), &stats);
             // Even with -q: a model trained on part of a run should not pass unnoticed.
             if (stats.unfinished) {
                 std::fprintf(stderr, "%s\n",
