@@ -235,7 +235,8 @@ void main() { gl_Position = vec4(gl_VertexID == 1 ? 3.0 : -1.0, gl_VertexID == 2
 // GGX microfacet specular (Smith-Schlick visibility, Schlick Fresnel) over a Lambert base, so
 // that the material's roughness sets how tight and bright a berry's highlight is; a hemisphere
 // ambient term, occluded where the ray cast's ambient occlusion says; lights shadowed where its
-// shadow rays say (RayCaster::Begin). Lighting in linear RGB times the sensor's gain, output
+// shadow rays say (RayCaster::Begin); translucent surfaces, where the ray cast's translucency
+// mask says, as Translucent() below. Lighting in linear RGB times the sensor's gain, output
 // encoded to sRGB. Pixels where nothing was drawn (z = 0) are left to the CPU (sky, backdrop).
 // With BERRYSYNTH_MULTISAMPLE (render.antialias above 1) the G-buffer holds 4 samples per texel
 // and `supersample` texels along each side of a pixel: each sample that a new surface covers is
@@ -256,6 +257,7 @@ uniform usampler2D gbuffer;
 #endif
 uniform vec4 intrinsics;  // fx, fy, cx, cy
 uniform int occlusion_layer;  // lit_masks' layer of the ambient occlusion; -1: none
+uniform int translucency_layer;  // lit_masks' layer of the surfaces' translucency; -1: none
 uniform int light_count;
 uniform vec4 light_vector[kMaxLights];  // xyz: direction the light travels (w = 0) or position (w = 1)
 uniform vec3 light_radiance[kMaxLights];
@@ -306,6 +308,41 @@ vec4 Output(vec3 c, float coverage) {
 // The camera ray through `at`, in pixel coordinates (pixel (u, v)'s centre is at (u, v); it is
 // drawn at window coordinates (u + 0.5, v + 0.5)).
 vec3 Ray(vec2 at) { return vec3((at - intrinsics.zw) / intrinsics.xy, 1.0); }
+// A translucent surface's light from one light (the opaque one's below, but for the terminator
+// and the transmitted term): translucency t above 0, e the light's irradiance normal to it from
+// l, `through` its mask (RayCaster::Begin: the transmittance through the surface's own flesh
+// times 0 where something else shadows it; -1 for a light without shadows). Light that enters
+// the flesh comes out around the terminator and where the flesh is thin:
+// - n.l is replaced within w = 0.35 t of 0 by (n.l + w)^2 / 4w, which meets it with its slope at
+//   w and fades to 0 at -w: a softened terminator, the lit side as the opaque surface's;
+// - the light through the flesh, tinted by the albedo (the flesh absorbs what the skin does),
+//   leaves towards the camera in a lobe about the light's direction (Barre-Brisebois and
+//   Bouchard 2011, "Approximating translucency for a fast, cheap and convincing subsurface
+//   scattering look", GDC: its view-dependent term, the normal distortion 0.3, power 3), so that
+//   a berry lit from behind glows where its flesh is thin, at its outline; a light without
+//   shadows has no transmittance and gives no such term.
+const float kWrap = 0.35;
+const float kTransmitted = 1.5;
+vec3 Translucent(vec3 n, vec3 v, vec3 l, vec3 e, float through, float t, vec3 albedo, float specular, float a2, float k,
+                 float ndv) {
+    float lit = through < 0.0 ? 1.0 : through;
+    if (lit <= 0.0) return vec3(0.0);
+    float ndl = dot(n, l);
+    float w = kWrap * t;
+    float diffuse = ndl >= w ? ndl : ndl > -w ? (ndl + w) * (ndl + w) / (4.0 * w) : 0.0;
+    vec3 f = albedo * (1.0 - specular) * diffuse;
+    if (ndl > 0.0) {
+        vec3 h = normalize(l + v);
+        float ndh = max(dot(n, h), 0.0);
+        float dd = ndh * ndh * (a2 - 1.0) + 1.0;
+        float ggx = a2 / (kPi * dd * dd);
+        float vis = 1.0 / ((ndl * (1.0 - k) + k) * (ndv * (1.0 - k) + k) * 4.0);
+        float fresnel = specular + (1.0 - specular) * pow(1.0 - max(dot(h, v), 0.0), 5.0);
+        f += vec3(kPi * ggx * vis * fresnel * ndl);
+    }
+    if (through >= 0.0) f += kTransmitted * t * albedo * pow(max(dot(v, -normalize(l + 0.3 * n)), 0.0), 3.0);
+    return lit * e * f;
+}
 // The light, times the sensor's gain, that leaves the surface packed in g (z > 0) towards the
 // camera through `at`, lit and occluded as pixel px's masks say.
 vec3 Shade(uvec4 g, vec2 at, ivec2 px) {
@@ -327,6 +364,7 @@ vec3 Shade(uvec4 g, vec2 at, ivec2 px) {
     vec3 c = albedo * mix(ambient_ground, ambient_sky, hemi);
 #endif
     if (occlusion_layer >= 0) c *= texelFetch(lit_masks, ivec3(px, occlusion_layer), 0).r;
+    float translucency = translucency_layer < 0 ? 0.0 : texelFetch(lit_masks, ivec3(px, translucency_layer), 0).r;
     float a = max(roughness * roughness, 1e-3);
     float a2 = a * a;
     float k = (roughness + 1.0) * (roughness + 1.0) / 8.0;  // Karis' k for analytic lights
@@ -341,6 +379,11 @@ vec3 Shade(uvec4 g, vec2 at, ivec2 px) {
             float r2 = max(dot(d, d), 1e-6);
             l = d / sqrt(r2);
             e /= r2;
+        }
+        if (translucency > 0.0) {
+            c += Translucent(n, v, l, e, lit_layer[i] < 0 ? -1.0 : texelFetch(lit_masks, ivec3(px, lit_layer[i]), 0).r,
+                             translucency, albedo, specular, a2, k, ndv);
+            continue;
         }
         float ndl = max(dot(n, l), 0.0);
         if (ndl <= 0.0) continue;
@@ -885,10 +928,13 @@ void Rasterizer::Shade(const scene::FrameDescription& frame, const std::vector<c
     for (int i = 0; i < light_count; ++i) {
         if (frame.lights[i].shadows) lit_layer[i] = layers++;
     }
+    // In RayCaster::Begin's order: the lights', the translucency's, the ambient occlusion's.
+    const int translucency_layer = scene::AnyTranslucent(frame) ? layers++ : -1;
     const int occlusion_layer = frame.quality.occlusion_rays > 0 ? layers++ : -1;
     BERRYSYNTH_CHECK(lit.size() >= static_cast<size_t>(layers));
     r.ReserveLitMasks(std::max(layers, 1));
     gl.Uniform1i(loc("occlusion_layer"), occlusion_layer);
+    gl.Uniform1i(loc("translucency_layer"), translucency_layer);
     gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
     for (int layer = 0; layer < layers; ++layer) {
         BERRYSYNTH_CHECK(lit[layer].type() == CV_8U && lit[layer].cols == k.width && lit[layer].rows == k.height && lit[layer].isContinuous());

@@ -99,6 +99,9 @@ struct Job {
     std::vector<Eigen::Matrix3f> camera_from_object;  // per instance, for the normals
     std::vector<ShadowedLight> lights;
     cv::Mat* occlusion = nullptr;  // the ambient occlusion mask, with frame->quality.occlusion_rays
+    // Per instance, where the frame has a translucent one: its translucency; and the mask of it.
+    std::vector<float> translucency;
+    cv::Mat* translucency_mask = nullptr;
     std::atomic<int> next_band{0};  // of kBand rows
 };
 
@@ -131,6 +134,79 @@ cv::Vec3f ShadingNormal(const Job& job, const RTCRayHit16& rh, int i) {
     if (n.dot(Eigen::Vector3f(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i])) > 0) n = -n;
     n.normalize();
     return {n.x(), n.y(), n.z()};
+}
+
+// The light's transmittance through a translucent surface's own flesh: exp(-d / kFleshDepthM),
+// d the length of the shadow ray inside the instance the pixel sees. A diffusion length of a
+// few millimetres for red light in ripe strawberry flesh is UNVERIFIED (reference/strawberry.md
+// asks for subsurface scattering and gives no optical coefficients); 3 mm makes the flesh of a
+// backlit berry glow within about 1 cm of its outline, and a sepal (under 1 mm) let most through.
+constexpr float kFleshDepthM = 0.003f;
+// Surfaces a shadow ray may cross on its own instance (entering and leaving count one each)
+// before it counts as stopped: a berry is convex but for its calyx and sepals.
+constexpr int kMaxCrossings = 8;
+
+// For the lanes of `flesh`, the light's transmittance (Job::translucency): the shadow ray from
+// the lane's surface towards the light is intersected again and again, each hit on the
+// instance that the pixel sees entering (its triangle, counter-clockwise seen from outside,
+// faces the ray) or leaving it, until it reaches the light (the transmittance of the length
+// inside), hits another caster (0), or has crossed kMaxCrossings surfaces (0). A ray that
+// leaves an instance it was not seen to enter started inside it.
+void ThroughFlesh(RTCScene top, const Job& job, const RTCRayHit16& seen, const int (&flesh)[16],
+                  const Eigen::Vector3f (&surface)[16], const ShadowedLight& light, float (&out)[16]) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int active[16];
+    float far[16], length_m[16], entered[16], inside_m[16];
+    for (int i = 0; i < 16; ++i) {
+        active[i] = flesh[i];
+        out[i] = 0;
+        entered[i] = -1;  // the ray's t where it entered the instance; -1: outside
+        inside_m[i] = 0;
+        // A point light's ray ends at the light (t = 1).
+        const Eigen::Vector3f d = light.directional ? light.vector : Eigen::Vector3f(light.vector - surface[i]);
+        far[i] = light.directional ? std::numeric_limits<float>::infinity() : 1.0f;
+        length_m[i] = std::max(d.norm(), 1e-9f);
+        SetRay(rh.ray, i, surface[i], d, far[i], kCasterMask);
+    }
+    for (int crossing = 0; crossing < kMaxCrossings; ++crossing) {
+        std::fill_n(rh.hit.geomID, 16, RTC_INVALID_GEOMETRY_ID);
+        std::fill_n(rh.hit.instID[0], 16, RTC_INVALID_GEOMETRY_ID);
+        rtcIntersect16(active, top, &context, &rh);
+        bool any = false;
+        for (int i = 0; i < 16; ++i) {
+            if (!active[i]) continue;
+            active[i] = 0;
+            if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
+                // Out of the instance towards the light; a ray that entered and found no way out
+                // slipped between the triangles of its far side (a vertex many share, a pole):
+                // through all of it, which lets no light through.
+                if (entered[i] < 0) out[i] = std::exp(-inside_m[i] / kFleshDepthM);
+                continue;
+            }
+            const unsigned inst = rh.hit.instID[0][i];
+            if (inst != seen.hit.instID[0][i]) continue;  // another caster: 0
+            const float t = rh.ray.tfar[i];
+            const scene::Mesh& mesh = job.frame->instances[inst].asset->mesh;
+            const Eigen::Vector3i& tri = mesh.triangles[rh.hit.primID[i]];
+            const Eigen::Vector3f& a = mesh.positions[tri[0]];
+            const Eigen::Vector3f outward = job.camera_from_object[inst] * (mesh.positions[tri[1]] - a).cross(mesh.positions[tri[2]] - a);
+            if (outward.dot(Eigen::Vector3f(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i])) < 0) {
+                entered[i] = t;
+            } else {
+                // Leaving; without an entry seen the ray started inside.
+                inside_m[i] += (t - std::max(entered[i], 0.0f)) * length_m[i];
+                entered[i] = -1;
+            }
+            // On from just past the hit (20 um), towards the light again.
+            rh.ray.tnear[i] = t + 2e-5f / length_m[i];
+            rh.ray.tfar[i] = far[i];
+            active[i] = -1;
+            any = true;
+        }
+        if (!any) break;
+    }
 }
 
 // The ambient occlusion of a packet's hits (Job::occlusion).
@@ -243,7 +319,7 @@ RayCaster::~RayCaster() {
 void RayCaster::Prepare(const scene::Asset& asset) { impl_->AssetScene(asset); }
 
 void RayCaster::Begin(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m, std::vector<cv::Mat>* lit,
-                      cv::Mat* normals) {
+                      cv::Mat* normals, bool translucency) {
     Impl& r = *impl_;
     r.blas.EndFrame();  // releases the BVHs that the previous frame did not use
     if (r.top) rtcReleaseScene(r.top);
@@ -274,18 +350,23 @@ void RayCaster::Begin(const scene::FrameDescription& frame, cv::Mat& instance_id
     job.normals = normals;
     job.camera_from_object.clear();
     const bool occlusion = lit && frame.quality.occlusion_rays > 0;
+    const bool translucent = lit && translucency && scene::AnyTranslucent(frame);
     if (normals) normals->create(k.height, k.width, CV_32FC3);
-    if (normals || occlusion) {
+    if (normals || occlusion || translucent) {
         for (const scene::Instance& inst : frame.instances) {
             job.camera_from_object.push_back((camera_from_world.linear() * inst.world_from_object.linear()).cast<float>());
         }
+    }
+    job.translucency.clear();
+    if (translucent) {
+        for (const scene::Instance& inst : frame.instances) job.translucency.push_back(inst.material.translucency);
     }
     job.lights.clear();
     if (lit) {
         // The lights the lighting pass shades.
         const auto lights = std::span(frame.lights).first(std::min<size_t>(scene::kMaxLights, frame.lights.size()));
         const auto shadowed = std::count_if(lights.begin(), lights.end(), [](const scene::Light& l) { return l.shadows; });
-        lit->resize(shadowed + (occlusion ? 1 : 0));  // once: the jobs keep pointers into it
+        lit->resize(shadowed + (translucent ? 1 : 0) + (occlusion ? 1 : 0));  // once: the jobs keep pointers into it
         for (const scene::Light& light : lights) {
             if (!light.shadows) continue;
             cv::Mat& mask = (*lit)[job.lights.size()];
@@ -295,6 +376,11 @@ void RayCaster::Begin(const scene::FrameDescription& frame, cv::Mat& instance_id
                                                     : Eigen::Vector3f((camera_from_world * light.position_world).cast<float>()),
                                   &mask});
         }
+    }
+    job.translucency_mask = nullptr;
+    if (translucent) {
+        (*lit)[job.lights.size()].create(k.height, k.width, CV_8U);
+        job.translucency_mask = &(*lit)[job.lights.size()];
     }
     job.occlusion = nullptr;
     if (occlusion) {
@@ -316,6 +402,9 @@ void RayCaster::CastRows() {
     alignas(64) RTCRay16 shadow;
     alignas(64) int valid[16];
     alignas(64) int hit[16];
+    alignas(64) int opaque[16];  // hit lanes whose shadow rays are occlusion tests
+    int flesh[16];  // hit lanes of a translucent instance (ThroughFlesh)
+    float through[16];
     for (int y0; (y0 = kBand * r.job.next_band.fetch_add(1)) < k.height;) {
         const int y1 = std::min(k.height, y0 + kBand);
         for (int ty = y0; ty < y1; ty += kTileH) {
@@ -324,7 +413,7 @@ void RayCaster::CastRows() {
                 std::fill_n(rh.hit.geomID, 16, RTC_INVALID_GEOMETRY_ID);
                 std::fill_n(rh.hit.instID[0], 16, RTC_INVALID_GEOMETRY_ID);
                 rtcIntersect16(valid, r.top, &context, &rh);
-                bool any_hit = false;
+                bool any_hit = false, any_flesh = false;
                 // Where each ray hit, set back towards the camera by 1e-4 of its depth so that a
                 // shadow ray from there does not hit the surface it leaves.
                 Eigen::Vector3f surface[16];
@@ -333,11 +422,16 @@ void RayCaster::CastRows() {
                     any_hit |= hit[i] != 0;
                     const float back = hit[i] ? (1.0f - 1e-4f) * rh.ray.tfar[i] : 0.0f;
                     surface[i] = back * Eigen::Vector3f(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]);
+                    const float translucency = hit[i] && job.translucency_mask ? std::clamp(job.translucency[rh.hit.instID[0][i]], 0.0f, 1.0f) : 0.0f;
+                    flesh[i] = translucency > 0 ? -1 : 0;
+                    opaque[i] = hit[i] && !flesh[i] ? -1 : 0;
+                    any_flesh |= flesh[i] != 0;
                     if (!valid[i]) continue;
                     const int x = tx + i % kTileW, y = ty + i / kTileW;
                     job.instance_ids->at<uint16_t>(y, x) = hit[i] ? job.frame->instances[rh.hit.instID[0][i]].instance_id : 0;
                     job.depth_m->at<float>(y, x) = hit[i] ? rh.ray.tfar[i] : 0.0f;
                     if (job.normals) job.normals->at<cv::Vec3f>(y, x) = hit[i] ? ShadingNormal(job, rh, i) : cv::Vec3f(0, 0, 0);
+                    if (job.translucency_mask) job.translucency_mask->at<uint8_t>(y, x) = static_cast<uint8_t>(std::lround(255 * translucency));
                 }
                 for (const ShadowedLight& light : job.lights) {
                     if (any_hit) {
@@ -346,12 +440,15 @@ void RayCaster::CastRows() {
                             if (light.directional) SetRay(shadow, i, surface[i], light.vector, std::numeric_limits<float>::infinity(), kCasterMask);
                             else SetRay(shadow, i, surface[i], light.vector - surface[i], 1.0f, kCasterMask);
                         }
-                        rtcOccluded16(hit, r.top, &shadow_context, &shadow);
+                        rtcOccluded16(any_flesh ? opaque : hit, r.top, &shadow_context, &shadow);
                     }
+                    if (any_flesh) ThroughFlesh(r.top, job, rh, flesh, surface, light, through);
                     for (int i = 0; i < 16; ++i) {
                         if (!valid[i]) continue;
+                        uint8_t& lit = light.mask->at<uint8_t>(ty + i / kTileW, tx + i % kTileW);
                         // Embree sets tfar = -inf on an occluded ray.
-                        light.mask->at<uint8_t>(ty + i / kTileW, tx + i % kTileW) = hit[i] && shadow.tfar[i] < 0 ? 0 : 255;
+                        lit = hit[i] && shadow.tfar[i] < 0 ? 0 : 255;
+                        if (any_flesh && flesh[i]) lit = static_cast<uint8_t>(std::lround(255 * through[i]));
                     }
                 }
                 if (job.occlusion) CastOcclusion(r.top, job, rh, hit, surface, tx, ty, valid);

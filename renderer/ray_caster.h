@@ -31,12 +31,18 @@ public:
     // every CastRows call has returned. With `normals`, also CV_32FC3 unit shading normals in
     // camera coordinates (the mesh's vertex normals interpolated, turned to face the camera;
     // zero where nothing is hit).
+    // With `lit` and `translucency` where the frame has a translucent instance
+    // (scene::AnyTranslucent), a pixel that sees a translucent instance gets, in each light's
+    // mask, the light's transmittance through that instance's own flesh, 255 exp(-d / 3 mm)
+    // with d the length of the shadow ray inside it (its own body does not shadow it; anything
+    // else does, fully), and `lit` gets one more CV_8U mask after the lights': 255 times the
+    // translucency of the instance seen there, 0 where it is opaque or nothing is seen.
     // With `lit` and frame.quality.occlusion_rays > 0, `lit` ends with one more CV_8U mask: the
     // fraction (255 = all) of occlusion_rays cosine-weighted rays from the pixel's surface that
     // nothing stops within occlusion_radius_m, 255 where nothing is seen; FilterOcclusion then
     // averages its per-pixel patterns.
     void Begin(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m, std::vector<cv::Mat>* lit,
-               cv::Mat* normals = nullptr);
+               cv::Mat* normals = nullptr, bool translucency = false);
     void CastRows();
     // Builds the asset's BVH now rather than at the first frame that casts it.
     void Prepare(const scene::Asset& asset);

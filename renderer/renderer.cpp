@@ -224,7 +224,7 @@ RenderedFrame Renderer::DrawAndCast(const scene::FrameDescription& frame,
     // bins every triangle on this one, and the cast fills the core that leaves idle; this thread
     // joins the cast when it has drawn the geometry. The lighting pass needs the cast's shadow
     // masks.
-    Timed(t.bvh_ms, [&] { ray_caster_->Begin(frame, out.instance_ids, out.depth_m, &lit_); });
+    Timed(t.bvh_ms, [&] { ray_caster_->Begin(frame, out.instance_ids, out.depth_m, &lit_, nullptr, true); });
     worker_->Beside([&] { Timed(t.ray_cast_ms, [&] { ray_caster_->CastRows(); }); },
                     [&] {
                         Timed(t.raster_ms, [&] { rasterizer_->DrawGeometry(frame); });

@@ -1,5 +1,7 @@
 #include "scene/frame.h"
 
+#include <algorithm>
+
 #include "scene/error.h"
 
 namespace berrysynth::scene {
@@ -57,6 +59,11 @@ std::vector<Eigen::Vector3f> ModelKeypoints(const Instance& inst) {
         left -= step;
     }
     return {c.front(), picking, c.back()};
+}
+
+bool AnyTranslucent(const FrameDescription& frame) {
+    return std::any_of(frame.instances.begin(), frame.instances.end(),
+                       [](const Instance& inst) { return inst.material.translucency > 0; });
 }
 
 }  // namespace berrysynth::scene

@@ -26,6 +26,11 @@ struct MaterialOverride {
     std::optional<Eigen::Vector3f> color;  // linear RGB in place of the vertex colours
     Eigen::Vector3f tint{1, 1, 1};  // multiplies the colour (after `color`)
     std::optional<float> roughness, specular;
+    // Light that enters the flesh and leaves elsewhere (fruit[].material.translucency,
+    // fruit[].procedural.translucency), 0-1: 0 is opaque, the shading of a frame without any
+    // translucent instance exactly; above 0 a softened terminator and light transmitted through
+    // thin flesh (renderer/rasterizer.cpp, RayCaster::Begin).
+    float translucency = 0;
 };
 
 struct Instance {
@@ -196,6 +201,10 @@ struct FrameDescription {
     // images[].draws). Constants are not recorded; per-instance draws go with their instance.
     std::vector<std::pair<std::string, double>> draws;
 };
+
+// Whether an instance of the frame is translucent (MaterialOverride::translucency above 0): the
+// ray cast and the lighting pass then carry the translucency's mask.
+bool AnyTranslucent(const FrameDescription& frame);
 
 // The OpenCV camera (x right, y down, z forward) at `eye` looking at `target` with `up` up.
 Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,

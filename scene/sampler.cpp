@@ -676,6 +676,15 @@ class FruitPlacer {
             if (m.roughness) pf.fruit.numbers.emplace_back("roughness", *m.roughness);
             if (m.specular) pf.fruit.numbers.emplace_back("specular", *m.specular);
         }
+        // Drawn after the rest of the appearance, and only when given, so that specs without it
+        // keep their draws.
+        const std::optional<Scalar>* translucency = fs.procedural ? &fs.procedural->translucency
+                                                    : fs.material   ? &fs.material->translucency
+                                                                    : nullptr;
+        if (const std::optional<float> t = translucency ? SampleGiven(*translucency, appearance_rng_) : std::nullopt) {
+            pf.fruit.material.translucency = *t;
+            pf.fruit.numbers.emplace_back("translucency", *t);
+        }
         if (pf.peduncle) {
             const double stem_z = pf.fruit.asset->axis->stem.z();
             for (const Eigen::Vector3f& v : pf.peduncle->mesh.positions) {

@@ -80,6 +80,7 @@ ProceduralBerrySpec ReadProcedural(const SpecReader& r, const YAML::Node& node) 
     for (const auto& [key, field] : kShapeKeys) {
         if (m.Given(key)) p.*field = m.Distribution(key);
     }
+    if (m.Given("translucency")) p.translucency = m.Distribution("translucency");
     p.ripeness = m.Distribution("ripeness");
     p.bend = m.Distribution("bend");
     p.achene_count = m.Distribution("achene_count");
@@ -326,6 +327,7 @@ FruitMaterialSpec ReadMaterial(const SpecReader& r, const YAML::Node& node) {
     material.tint = m.DrawnColor("tint");
     if (m.Given("roughness")) material.roughness = m.Distribution("roughness");
     if (m.Given("specular")) material.specular = m.Distribution("specular");
+    if (m.Given("translucency")) material.translucency = m.Distribution("translucency");
     return material;
 }
 
@@ -354,8 +356,8 @@ FruitSpec ReadFruitGroup(const SpecReader& r, const YAML::Node& node) {
                 r.Fail(m.Given(key), std::string("'") + key +
                                          "' belongs to a mesh fruit; a procedural berry knows "
                                          "its own stem and tip, and takes its colour from "
-                                         "ripeness and its material from procedural.roughness "
-                                         "and procedural.specular");
+                                         "ripeness and its material from procedural.roughness, "
+                                         "procedural.specular and procedural.translucency");
             }
         }
     } else {

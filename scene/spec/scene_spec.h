@@ -169,6 +169,9 @@ struct ProceduralBerrySpec {
         shoulder_plateau, calyx_cavity, neck_band, ellipticity, lobe_amplitude, noise_amplitude,
         sepal_count, calyx_ratio, peduncle_length_m, peduncle_radius_m, roughness, specular, notch,
         shoulder_tilt, tip_offset, hue_deg, saturation, value, achene_darkening;
+    // Not a StrawberryParams field: drawn per instance into MaterialOverride::translucency, so
+    // that berries of `variants` share their mesh whatever their translucency.
+    std::optional<Scalar> translucency;
     std::optional<NameChoice> achene_insertion, sepal_attitude;
     bool peduncle{};  // a fruit stalk, as its own instance
     // Drawn per fruit: its peduncle's picking point, this far along the stalk from the calyx
@@ -226,7 +229,7 @@ struct FruitMesh {
 struct FruitMaterialSpec {
     std::optional<ColorSpec> color;  // replaces the file's colours
     ColorSpec tint;  // multiplies them (after `color`)
-    std::optional<Scalar> roughness, specular;
+    std::optional<Scalar> roughness, specular, translucency;
     FileLoc loc;
 };
 

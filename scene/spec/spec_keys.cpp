@@ -171,6 +171,7 @@ constexpr Key kSpecKeys[] = {
     {"fruit[].material", "tint", kColor, {}, "[1, 1, 1]"},
     {"fruit[].material", "roughness", kScalar, kFraction},  // default: the mesh file's
     {"fruit[].material", "specular", kScalar, kFraction},
+    {"fruit[].material", "translucency", kScalar, kFraction, "0"},
     {"fruit[].procedural", "shape", kName, {}, "conical"},  // or {choice, weights}
     {"fruit[].procedural", "width_m", kScalar, {0.005, 0.1}, "0.03"},
     {"fruit[].procedural", "length_to_width", kScalar, {0.3, 4}},  // default: the shape's
@@ -199,6 +200,7 @@ constexpr Key kSpecKeys[] = {
     {"fruit[].procedural", "picking_offset_m", kScalar, {0, 0.3}, "0.01"},
     {"fruit[].procedural", "roughness", kScalar, kFraction},
     {"fruit[].procedural", "specular", kScalar, kFraction},
+    {"fruit[].procedural", "translucency", kScalar, kFraction, "0"},
     {"fruit[].procedural", "notch", kScalar, {0, 0.1}, "0"},
     {"fruit[].procedural", "shoulder_tilt", kScalar, {0, 0.1}, "0"},
     {"fruit[].procedural", "tip_offset", kScalar, {0, 0.1}, "0"},

@@ -206,6 +206,53 @@ TEST(SamplerMeshTest, MaterialIsDrawnPerInstanceRecordedAndMovesNoFruit) {
     EXPECT_GT(highest, 0.58);
 }
 
+// fruit[].material.translucency and fruit[].procedural.translucency: drawn per instance after
+// the rest of the appearance, recorded only when given, moving no fruit and no other draw.
+TEST(SamplerMeshTest, TranslucencyIsDrawnPerInstanceAndRecordedOnlyWhenGiven) {
+    const fs::path dir = testing::ScratchDir();
+    using Numbers = std::vector<std::pair<std::string, double>>;
+    for (const std::string group : {"fruit:\n  - count: 3\n    mesh: small.obj\n" + kAxis + kWide,
+                                    "fruit:\n  - count: 3\n" + kWide + "    procedural: {lod: 0.05"}) {
+        const bool procedural = group.find("procedural") != std::string::npos;
+        const auto with = [&](const std::string& keys) {
+            if (procedural) return SpecIn(dir, group + (keys.empty() ? "" : ", " + keys) + "}\n");
+            return SpecIn(dir, group + (keys.empty() ? "" : "    material: {" + keys + "}\n"));
+        };
+        const SceneSpec plain = with(""), zero = with("translucency: 0"),
+                        drawn = with("roughness: 0.4, translucency: {uniform: [0.2, 0.8]}");
+        const SceneSpec rough = with("roughness: 0.4");
+        const AssetLibrary plain_assets(plain), zero_assets(zero), drawn_assets(drawn), rough_assets(rough);
+        for (int i = 0; i < 10; ++i) {
+            const auto fa = Fruit(SampleFrame(plain, plain_assets, i));
+            const auto fz = Fruit(SampleFrame(zero, zero_assets, i));
+            const auto fd = Fruit(SampleFrame(drawn, drawn_assets, i));
+            const auto fr = Fruit(SampleFrame(rough, rough_assets, i));
+            ASSERT_EQ(fa.size(), 3u);
+            ASSERT_EQ(fz.size(), 3u);
+            ASSERT_EQ(fd.size(), 3u);
+            ASSERT_EQ(fr.size(), 3u);
+            for (size_t k = 0; k < 3; ++k) {
+                EXPECT_EQ(fa[k]->world_from_object.matrix(), fz[k]->world_from_object.matrix()) << procedural;
+                EXPECT_EQ(fr[k]->world_from_object.matrix(), fd[k]->world_from_object.matrix()) << procedural;
+                EXPECT_EQ(fa[k]->material.translucency, 0);
+                EXPECT_TRUE(fa[k]->numbers.empty());
+                EXPECT_EQ(fz[k]->material.translucency, 0);
+                EXPECT_EQ(fz[k]->numbers, (Numbers{{"translucency", 0}}));
+                const float t = fd[k]->material.translucency;
+                EXPECT_GE(t, 0.2f);
+                EXPECT_LE(t, 0.8f);
+                // The roughness as drawn without translucency: translucency draws after it.
+                Numbers expected = fr[k]->numbers;
+                expected.emplace_back("translucency", t);
+                EXPECT_EQ(fd[k]->numbers, expected) << procedural;
+            }
+        }
+    }
+    EXPECT_NE(LoadError(dir, "fruit:\n  - mesh: small.obj\n    material: {translucency: 1.5}\n" + kAxis + kWide)
+                  .find("fruit[].material.translucency must lie in [0, 1], not 1.5"),
+              std::string::npos);
+}
+
 // fruit[].material's colours: drawn per instance, each drawn channel recorded with the fruit.
 TEST(SamplerMeshTest, MaterialColorAndTintAreDrawnPerInstanceAndRecorded) {
     const fs::path dir = testing::ScratchDir();
