@@ -322,7 +322,7 @@ vec3 Ray(vec2 at) { return vec3((at - intrinsics.zw) / intrinsics.xy, 1.0); }
 //   a berry lit from behind glows where its flesh is thin, at its outline; a light without
 //   shadows has no transmittance and gives no such term.
 const float kWrap = 0.35;
-const float kTransmitted = 1.5;
+const float kTransmitted = 2.0;
 vec3 Translucent(vec3 n, vec3 v, vec3 l, vec3 e, float through, float t, vec3 albedo, float specular, float a2, float k,
                  float ndv) {
     float lit = through < 0.0 ? 1.0 : through;

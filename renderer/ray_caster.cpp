@@ -141,34 +141,51 @@ cv::Vec3f ShadingNormal(const Job& job, const RTCRayHit16& rh, int i) {
 // few millimetres for red light in ripe strawberry flesh is UNVERIFIED (reference/strawberry.md
 // asks for subsurface scattering and gives no optical coefficients); 3 mm makes the flesh of a
 // backlit berry glow within about 1 cm of its outline, and a sepal (under 1 mm) let most through.
-constexpr float kFleshDepthM = 0.003f;
+constexpr float kFleshDepthM = 0.005f;
 // Surfaces a shadow ray may cross on its own instance (entering and leaving count one each)
-// before it counts as stopped: a berry is convex but for its calyx and sepals.
-constexpr int kMaxCrossings = 8;
+// before it counts as stopped: a procedural berry's body, its achenes and sepals are closed
+// shells that overlap, and a ray through a sepal into the body crosses six.
+constexpr int kMaxCrossings = 12;
 
 // For the lanes of `flesh`, the light's transmittance (Job::translucency): the shadow ray from
 // the lane's surface towards the light is intersected again and again, each hit on the
-// instance that the pixel sees entering (its triangle, counter-clockwise seen from outside,
-// faces the ray) or leaving it, until it reaches the light (the transmittance of the length
-// inside), hits another caster (0), or has crossed kMaxCrossings surfaces (0). A ray that
-// leaves an instance it was not seen to enter started inside it.
+// instance that the pixel sees entering one of its closed shells (the triangle, counter-
+// clockwise seen from outside, faces the ray) or leaving one, until it reaches the light (the
+// transmittance of the length inside any shell), hits another caster (0), or has crossed
+// kMaxCrossings surfaces (0). Shells may overlap (achenes and sepals sit in the body): the ray
+// is inside while it has entered more shells than it has left. A ray that leaves a shell it was
+// not seen to enter started inside it; one that reaches the light inside a shell slipped
+// between the triangles of its far side (a vertex that many share, a pole), and gets 0.
 void ThroughFlesh(RTCScene top, const Job& job, const RTCRayHit16& seen, const int (&flesh)[16],
                   const Eigen::Vector3f (&surface)[16], const ShadowedLight& light, float (&out)[16]) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     alignas(64) RTCRayHit16 rh;
     alignas(64) int active[16];
-    float far[16], length_m[16], entered[16], inside_m[16];
+    float far[16], length_m[16], last[16], inside_m[16];
+    int depth[16];  // shells entered and not left
+    // The outward normal of lane i's hit, in camera coordinates (unnormalised).
+    const auto outward = [&](const RTCRayHit16& h, int i) {
+        const unsigned inst = h.hit.instID[0][i];
+        const scene::Mesh& mesh = job.frame->instances[inst].asset->mesh;
+        const Eigen::Vector3i& tri = mesh.triangles[h.hit.primID[i]];
+        const Eigen::Vector3f& a = mesh.positions[tri[0]];
+        return Eigen::Vector3f(job.camera_from_object[inst] * (mesh.positions[tri[1]] - a).cross(mesh.positions[tri[2]] - a));
+    };
     for (int i = 0; i < 16; ++i) {
         active[i] = flesh[i];
         out[i] = 0;
-        entered[i] = -1;  // the ray's t where it entered the instance; -1: outside
         inside_m[i] = 0;
         // A point light's ray ends at the light (t = 1).
         const Eigen::Vector3f d = light.directional ? light.vector : Eigen::Vector3f(light.vector - surface[i]);
         far[i] = light.directional ? std::numeric_limits<float>::infinity() : 1.0f;
         length_m[i] = std::max(d.norm(), 1e-9f);
         SetRay(rh.ray, i, surface[i], d, far[i], kCasterMask);
+        // Outside at its start, a few um in front of the surface it starts on: the ray enters
+        // that surface first where it goes inwards (or slips through it between two triangles,
+        // and is then seen to leave a shell it did not enter).
+        depth[i] = 0;
+        last[i] = 0;  // the ray's t at its last crossing
     }
     for (int crossing = 0; crossing < kMaxCrossings; ++crossing) {
         std::fill_n(rh.hit.geomID, 16, RTC_INVALID_GEOMETRY_ID);
@@ -179,26 +196,17 @@ void ThroughFlesh(RTCScene top, const Job& job, const RTCRayHit16& seen, const i
             if (!active[i]) continue;
             active[i] = 0;
             if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
-                // Out of the instance towards the light; a ray that entered and found no way out
-                // slipped between the triangles of its far side (a vertex many share, a pole):
-                // through all of it, which lets no light through.
-                if (entered[i] < 0) out[i] = std::exp(-inside_m[i] / kFleshDepthM);
+                if (depth[i] == 0) out[i] = std::exp(-inside_m[i] / kFleshDepthM);
                 continue;
             }
             const unsigned inst = rh.hit.instID[0][i];
             if (inst != seen.hit.instID[0][i]) continue;  // another caster: 0
             const float t = rh.ray.tfar[i];
-            const scene::Mesh& mesh = job.frame->instances[inst].asset->mesh;
-            const Eigen::Vector3i& tri = mesh.triangles[rh.hit.primID[i]];
-            const Eigen::Vector3f& a = mesh.positions[tri[0]];
-            const Eigen::Vector3f outward = job.camera_from_object[inst] * (mesh.positions[tri[1]] - a).cross(mesh.positions[tri[2]] - a);
-            if (outward.dot(Eigen::Vector3f(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i])) < 0) {
-                entered[i] = t;
-            } else {
-                // Leaving; without an entry seen the ray started inside.
-                inside_m[i] += (t - std::max(entered[i], 0.0f)) * length_m[i];
-                entered[i] = -1;
-            }
+            const bool entering = outward(rh, i).dot(Eigen::Vector3f(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i])) < 0;
+            // Leaving with none entered: inside since the start, or since the last crossing.
+            if (depth[i] > 0 || !entering) inside_m[i] += (t - last[i]) * length_m[i];
+            depth[i] = entering ? depth[i] + 1 : std::max(depth[i] - 1, 0);
+            last[i] = t;
             // On from just past the hit (20 um), towards the light again.
             rh.ray.tnear[i] = t + 2e-5f / length_m[i];
             rh.ray.tfar[i] = far[i];

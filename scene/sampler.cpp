@@ -839,6 +839,7 @@ void AssembleInstances(std::vector<PlacedFruit>& fruit, const std::vector<Placed
         stalk.asset = pf.peduncle;
         stalk.category = Category::kPeduncle;
         stalk.numbers.clear();  // the fruit's record
+        stalk.material.translucency = 0;  // the berry's flesh; the stalk stays opaque
         stalk.fruit_instance_id = pf.fruit.instance_id;
         stalk.picking_offset_m = pf.spec->procedural->picking_offset_m.Sample(picking);
         stalk.instance_id = next_id++;

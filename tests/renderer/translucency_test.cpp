@@ -22,6 +22,9 @@ constexpr double kRadiusPx = kFocalPx * kRadiusM / kDistanceM;  // 30 px, about 
 scene::Instance Berry(const Eigen::Vector3d& p, uint16_t id, float translucency) {
     scene::Instance inst;
     inst.asset = SphereAsset(kRadiusM, 24, 48, id);  // red: linear (0.6, 0.05, 0.05)
+    // Its poles up and down, and turned a little: rays along the optical axis would run down
+    // the meridian edges that meet at a pole facing the camera, and slip between them.
+    inst.world_from_object.linear() = (Eigen::AngleAxisd(1.3, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ())).toRotationMatrix();
     inst.world_from_object.translation() = p;
     inst.instance_id = id;
     inst.category = scene::Category::kFruit;
@@ -62,16 +65,15 @@ TEST(TranslucencyTest, ABacklitBerryGlowsRedAtItsOutlineAndStaysDarkInside) {
     Renderer renderer(2);
     const RenderedFrame opaque = renderer.Render(BerryFrame(kFromBehind, 0));
     const RenderedFrame translucent = renderer.Render(BerryFrame(kFromBehind, 1));
-    if (getenv("DEBUG_PPM")) { testing::WritePpm("/tmp/wl_back_o.ppm", opaque.color_bgr); testing::WritePpm("/tmp/wl_back_t.ppm", translucent.color_bgr); }
     EXPECT_EQ(cv::norm(opaque.instance_ids != translucent.instance_ids, cv::NORM_L1), 0);
     const cv::Scalar rim_opaque = Ring(opaque, 0.85, 1.1), rim = Ring(translucent, 0.85, 1.1);
-    EXPECT_GT(rim[2], rim_opaque[2] + 25) << "the outline's red, opaque " << rim_opaque[2];
+    EXPECT_GT(rim[2], rim_opaque[2] + 40) << "the outline's red, opaque " << rim_opaque[2];
     EXPECT_GT(rim[2], 2.5 * rim[1]) << "red over green at the outline";
     EXPECT_GT(rim[2], 2.5 * rim[0]) << "red over blue at the outline";
-    // The middle: light crosses over 2.6 cm of flesh there, and leaves almost none.
+    // The middle: light crosses over 2.6 cm of flesh there, exp(-26 / 5) = 0.6 % of it passes.
     const cv::Scalar middle_opaque = Ring(opaque, 0, 0.5), middle = Ring(translucent, 0, 0.5);
-    EXPECT_NEAR(middle[2], middle_opaque[2], 3);
-    EXPECT_GT(rim[2], middle[2] + 25);
+    EXPECT_LT(middle[2] - middle_opaque[2], 15) << "the middle's red, opaque " << middle_opaque[2];
+    EXPECT_GT(rim[2], middle[2] + 40) << "the outline's red against the middle's";
 }
 
 TEST(TranslucencyTest, AFrontLitBerryShadesAlmostAsTheOpaqueOne) {
