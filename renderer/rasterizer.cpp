@@ -318,9 +318,10 @@ vec3 Ray(vec2 at) { return vec3((at - intrinsics.zw) / intrinsics.xy, 1.0); }
 // - the light through the flesh, tinted by the albedo (the flesh absorbs what the skin does),
 //   leaves towards the camera in a lobe about the light's direction (Barre-Brisebois and
 //   Bouchard 2011, "Approximating translucency for a fast, cheap and convincing subsurface
-//   scattering look", GDC: its view-dependent term, the normal distortion 0.3, power 3), so that
-//   a berry lit from behind glows where its flesh is thin, at its outline; a light without
-//   shadows has no transmittance and gives no such term.
+//   scattering look", GDC: its view-dependent term, the normal distortion 0.3, power 3, scale
+//   2 t, chosen on docs/pictures/translucency.png), so that a berry lit from behind glows
+//   where its flesh is thin, at its outline; a light without shadows has no transmittance
+//   and gives no such term.
 const float kWrap = 0.35;
 const float kTransmitted = 2.0;
 vec3 Translucent(vec3 n, vec3 v, vec3 l, vec3 e, float through, float t, vec3 albedo, float specular, float a2, float k,

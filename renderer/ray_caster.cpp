@@ -137,10 +137,10 @@ cv::Vec3f ShadingNormal(const Job& job, const RTCRayHit16& rh, int i) {
 }
 
 // The light's transmittance through a translucent surface's own flesh: exp(-d / kFleshDepthM),
-// d the length of the shadow ray inside the instance the pixel sees. A diffusion length of a
-// few millimetres for red light in ripe strawberry flesh is UNVERIFIED (reference/strawberry.md
-// asks for subsurface scattering and gives no optical coefficients); 3 mm makes the flesh of a
-// backlit berry glow within about 1 cm of its outline, and a sepal (under 1 mm) let most through.
+// d the length of the shadow ray inside the instance the pixel sees. The diffusion length is
+// UNVERIFIED: reference/strawberry.md asks for subsurface scattering and gives no optical
+// coefficients. 5 mm, chosen on docs/pictures/translucency.png, makes a backlit berry glow
+// within a few millimetres of its outline and lets most light through a sepal (0.2-0.4 mm).
 constexpr float kFleshDepthM = 0.005f;
 // Surfaces a shadow ray may cross on its own instance (entering and leaving count one each)
 // before it counts as stopped: a procedural berry's body, its achenes and sepals are closed

@@ -33,7 +33,7 @@ public:
     // zero where nothing is hit).
     // With `lit` and `translucency` where the frame has a translucent instance
     // (scene::AnyTranslucent), a pixel that sees a translucent instance gets, in each light's
-    // mask, the light's transmittance through that instance's own flesh, 255 exp(-d / 3 mm)
+    // mask, the light's transmittance through that instance's own flesh, 255 exp(-d / 5 mm)
     // with d the length of the shadow ray inside it (its own body does not shadow it; anything
     // else does, fully), and `lit` gets one more CV_8U mask after the lights': 255 times the
     // translucency of the instance seen there, 0 where it is opaque or nothing is seen.

@@ -223,10 +223,12 @@ TEST(SamplerMeshTest, TranslucencyIsDrawnPerInstanceAndRecordedOnlyWhenGiven) {
         const SceneSpec rough = with("roughness: 0.4");
         const AssetLibrary plain_assets(plain), zero_assets(zero), drawn_assets(drawn), rough_assets(rough);
         for (int i = 0; i < 10; ++i) {
-            const auto fa = Fruit(SampleFrame(plain, plain_assets, i));
-            const auto fz = Fruit(SampleFrame(zero, zero_assets, i));
-            const auto fd = Fruit(SampleFrame(drawn, drawn_assets, i));
-            const auto fr = Fruit(SampleFrame(rough, rough_assets, i));
+            const FrameDescription a = SampleFrame(plain, plain_assets, i), z = SampleFrame(zero, zero_assets, i),
+                                   d = SampleFrame(drawn, drawn_assets, i), r = SampleFrame(rough, rough_assets, i);
+            const auto fa = Fruit(a), fz = Fruit(z), fd = Fruit(d), fr = Fruit(r);
+            for (const Instance& inst : d.instances) {
+                if (inst.category != Category::kFruit) EXPECT_EQ(inst.material.translucency, 0) << "a stalk stays opaque";
+            }
             ASSERT_EQ(fa.size(), 3u);
             ASSERT_EQ(fz.size(), 3u);
             ASSERT_EQ(fd.size(), 3u);

@@ -174,7 +174,7 @@ TEST(SpecLoaderTest, AKeyTheLoaderDoesNotReadIsUnknown) {
               "shoulder_plateau, calyx_cavity, neck_band, ellipticity, lobe_amplitude, "
               "noise_amplitude, ripeness, bend, achene_count, achene_insertion, sepal_count, "
               "sepal_attitude, calyx_ratio, lod, peduncle, peduncle_length_m, peduncle_radius_m, picking_offset_m, "
-              "roughness, specular, notch, shoulder_tilt, tip_offset, hue_deg, saturation, value, "
+              "roughness, specular, translucency, notch, shoulder_tilt, tip_offset, hue_deg, saturation, value, "
               "achene_darkening, variants)");
 }
 
