@@ -338,7 +338,8 @@ vec3 Translucent(vec3 n, vec3 v, vec3 l, vec3 e, float through, float t, vec3 al
         float dd = ndh * ndh * (a2 - 1.0) + 1.0;
         float ggx = a2 / (kPi * dd * dd);
         float vis = 1.0 / ((ndl * (1.0 - k) + k) * (ndv * (1.0 - k) + k) * 4.0);
-        float fresnel = specular + (1.0 - specular) * pow(1.0 - max(dot(h, v), 0.0), 5.0);
+        // Clamped both ways, as the opaque shading's (a negative pow base is NaN on Mesa).
+        float fresnel = specular + (1.0 - specular) * pow(clamp(1.0 - dot(h, v), 0.0, 1.0), 5.0);
         f += vec3(kPi * ggx * vis * fresnel * ndl);
     }
     if (through >= 0.0) f += kTransmitted * t * albedo * pow(max(dot(v, -normalize(l + 0.3 * n)), 0.0), 3.0);
