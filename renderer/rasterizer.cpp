@@ -308,6 +308,19 @@ vec4 Output(vec3 c, float coverage) {
 // The camera ray through `at`, in pixel coordinates (pixel (u, v)'s centre is at (u, v); it is
 // drawn at window coordinates (u + 0.5, v + 0.5)).
 vec3 Ray(vec2 at) { return vec3((at - intrinsics.zw) / intrinsics.xy, 1.0); }
+// GGX specular for light from l (n.l = ndl > 0), times pi: radiance is scaled so that a white
+// Lambert surface facing the light shows the light's irradiance.
+float Specular(vec3 n, vec3 v, vec3 l, float ndl, float specular, float a2, float k, float ndv) {
+    vec3 h = normalize(l + v);
+    float ndh = max(dot(n, h), 0.0);
+    float dd = ndh * ndh * (a2 - 1.0) + 1.0;
+    float ggx = a2 / (kPi * dd * dd);
+    float vis = 1.0 / ((ndl * (1.0 - k) + k) * (ndv * (1.0 - k) + k) * 4.0);
+    // Clamped both ways: dot(h, v) can round to just above 1, and pow of a negative base is
+    // undefined in GLSL (NaN on Mesa: black specks, or a crash in the colour sensor).
+    float fresnel = specular + (1.0 - specular) * pow(clamp(1.0 - dot(h, v), 0.0, 1.0), 5.0);
+    return kPi * ggx * vis * fresnel;
+}
 // A translucent surface's light from one light (the opaque one's below, but for the terminator
 // and the transmitted term): translucency t above 0, e the light's irradiance normal to it from
 // l, `through` its mask (RayCaster::Begin: the transmittance through the surface's own flesh
@@ -332,16 +345,7 @@ vec3 Translucent(vec3 n, vec3 v, vec3 l, vec3 e, float through, float t, vec3 al
     float w = kWrap * t;
     float diffuse = ndl >= w ? ndl : ndl > -w ? (ndl + w) * (ndl + w) / (4.0 * w) : 0.0;
     vec3 f = albedo * (1.0 - specular) * diffuse;
-    if (ndl > 0.0) {
-        vec3 h = normalize(l + v);
-        float ndh = max(dot(n, h), 0.0);
-        float dd = ndh * ndh * (a2 - 1.0) + 1.0;
-        float ggx = a2 / (kPi * dd * dd);
-        float vis = 1.0 / ((ndl * (1.0 - k) + k) * (ndv * (1.0 - k) + k) * 4.0);
-        // Clamped both ways, as the opaque shading's (a negative pow base is NaN on Mesa).
-        float fresnel = specular + (1.0 - specular) * pow(clamp(1.0 - dot(h, v), 0.0, 1.0), 5.0);
-        f += vec3(kPi * ggx * vis * fresnel * ndl);
-    }
+    if (ndl > 0.0) f += vec3(Specular(n, v, l, ndl, specular, a2, k, ndv) * ndl);
     if (through >= 0.0) f += kTransmitted * t * albedo * pow(max(dot(v, -normalize(l + 0.3 * n)), 0.0), 3.0);
     return lit * e * f;
 }
@@ -391,17 +395,7 @@ vec3 Shade(uvec4 g, vec2 at, ivec2 px) {
         if (ndl <= 0.0) continue;
         float lit = lit_layer[i] < 0 ? 1.0 : texelFetch(lit_masks, ivec3(px, lit_layer[i]), 0).r;
         if (lit <= 0.0) continue;
-        vec3 h = normalize(l + v);
-        float ndh = max(dot(n, h), 0.0);
-        float dd = ndh * ndh * (a2 - 1.0) + 1.0;
-        float ggx = a2 / (kPi * dd * dd);
-        float vis = 1.0 / ((ndl * (1.0 - k) + k) * (ndv * (1.0 - k) + k) * 4.0);
-        // Clamped both ways: dot(h, v) can round to just above 1, and pow of a negative base
-        // is undefined in GLSL (NaN on Mesa: black specks, or a crash in the colour sensor).
-        float fresnel = specular + (1.0 - specular) * pow(clamp(1.0 - dot(h, v), 0.0, 1.0), 5.0);
-        // Times pi: radiance is scaled so that a white Lambert surface facing the light shows e.
-        float spec = kPi * ggx * vis * fresnel;
-        c += lit * e * ndl * (albedo * (1.0 - specular) + vec3(spec));
+        c += lit * e * ndl * (albedo * (1.0 - specular) + vec3(Specular(n, v, l, ndl, specular, a2, k, ndv)));
     }
     return c * gain_rgb;
 }
