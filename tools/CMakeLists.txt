@@ -8,7 +8,9 @@ list(REMOVE_ITEM sources ${estimator_sources})
 add_executable(berrysynth ${sources})
 target_link_libraries(berrysynth PRIVATE berrysynth_pipeline berrysynth_analysis CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_executable(berrysynth-estimator ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${estimator_sources})
-target_compile_definitions(berrysynth-estimator PRIVATE BERRYSYNTH_ESTIMATOR)
+# predict's default models (issue 23): the shipped ones in the source tree.
+target_compile_definitions(berrysynth-estimator PRIVATE BERRYSYNTH_ESTIMATOR
+                           BERRYSYNTH_MODEL_DIR="${PROJECT_SOURCE_DIR}/assets/models")
 target_link_libraries(berrysynth-estimator PRIVATE berrysynth_estimator berrysynth_exporters CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(berrysynth berrysynth-estimator)
 

@@ -1,5 +1,6 @@
-// berrysynth predict MODEL.pt --rgb IMG [--depth IMG] --boxes BOXES.json: stem-to-tip per box.
+// berrysynth predict [--model MODEL.pt] --rgb IMG [--depth IMG] --boxes BOXES.json: stem-to-tip per box.
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
@@ -22,7 +23,9 @@ Command AddPredictCommand(CLI::App& app) {
     auto args = std::make_shared<Args>();
     CLI::App* sub =
         app.add_subcommand(kEstimatorCommands[2].first, kEstimatorCommands[2].second);
-    sub->add_option("model", args->model, "Model file from berrysynth train")->required();
+    sub->add_option("-m,--model", args->model,
+                    "Model file from berrysynth train (default: the shipped model for the inputs, "
+                    "assets/models/rgbd.pt with --depth, rgb.pt without)");
     sub->add_option("--rgb", args->rgb, "Colour image (8-bit, as the camera gives it)")->required();
     sub->add_option("--depth", args->depth,
                     "Depth image aligned to the colour image (16-bit, 0 = invalid)");
@@ -42,6 +45,16 @@ Command AddPredictCommand(CLI::App& app) {
     return {
         sub, [args] {
             estimator::ConfigureRuntime(args->threads);
+            if (args->model.empty()) {
+                args->model = (std::filesystem::path(BERRYSYNTH_MODEL_DIR) /
+                               (args->depth.empty() ? "rgb.pt" : "rgbd.pt"))
+                                  .string();
+                if (!std::filesystem::exists(args->model)) {
+                    ThrowBadInput(args->model +
+                                  ": no --model given and no shipped model here; train one "
+                                  "(README, \"Orientation estimator\") and pass it with --model");
+                }
+            }
             const estimator::OrientationModel model =
                 estimator::OrientationModel::Load(args->model);
             const bool rgbd = model.config().modality == estimator::Modality::kRgbd;

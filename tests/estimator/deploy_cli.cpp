@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -67,7 +68,7 @@ TEST(EstimatorDeployTest, EvalAndPredictGiveTheSameVectorForTheSameBox) {
     ASSERT_GE(boxes.size(), 3u);
     std::ofstream(dir / "boxes.json") << boxes.dump();
     const CommandResult predict = RunBerrysynth(
-        "predict " + Quoted(model) + " --rgb " + Quoted(frame / "rgb/000000.png") + " --depth " +
+        "predict --model " + Quoted(model) + " --rgb " + Quoted(frame / "rgb/000000.png") + " --depth " +
         Quoted(frame / "depth/000000.png") + " --boxes " + Quoted(dir / "boxes.json") + " -o " +
         Quoted(dir / "predicted.json"));
     ASSERT_EQ(predict.exit_code, 0) << predict.output;
@@ -232,13 +233,46 @@ TEST(EstimatorDeployTest, TrainResumedAfterKillNineEqualsAnUninterruptedRun) {
     std::string vectors[2];
     for (int k = 0; k < 2; ++k) {
         const CommandResult p = RunBerrysynth(
-            "predict " + Quoted(k == 0 ? whole : stopped) + " --rgb " + Quoted(data / "rgb/000000.png") +
+            "predict --model " + Quoted(k == 0 ? whole : stopped) + " --rgb " + Quoted(data / "rgb/000000.png") +
             " --depth " + Quoted(data / "depth/000000.png") + " --boxes " +
             Quoted(data / "annotations.json"));
         ASSERT_EQ(p.exit_code, 0) << p.output;
         vectors[k] = p.output;
     }
     EXPECT_EQ(vectors[0], vectors[1]);
+}
+
+// predict without --model takes the shipped model for its inputs (assets/models/rgbd.pt with
+// depth, rgb.pt without), and both are trained models: on a frame of the paper's test their
+// vectors are near the labels (the shipped models' mean on the whole paper test is 12-14 deg).
+TEST(EstimatorDeployTest, PredictWithoutModelUsesTheShippedOnes) {
+    const fs::path dir = ScratchDir();
+    const fs::path data = Render(dir, 1);
+    const std::string images = " --rgb " + Quoted(data / "rgb/000000.png") + " --boxes " +
+                               Quoted(data / "annotations.json") + " -o ";
+    const std::string depth = " --depth " + Quoted(data / "depth/000000.png");
+    const fs::path models = SourceDir() / "assets/models";
+    const json labels = ReadJson(data / "annotations.json")["annotations"];
+    for (const std::string modality : {"rgbd", "rgb"}) {
+        const std::string inputs = modality == "rgbd" ? depth : "";
+        const fs::path shipped = dir / (modality + "_shipped.json"), given = dir / (modality + ".json");
+        const CommandResult a = RunBerrysynth("predict" + inputs + images + Quoted(shipped));
+        ASSERT_EQ(a.exit_code, 0) << a.output;
+        const CommandResult b = RunBerrysynth("predict --model " + Quoted(models / (modality + ".pt")) +
+                                              inputs + images + Quoted(given));
+        ASSERT_EQ(b.exit_code, 0) << b.output;
+        const json predicted = ReadJson(shipped);
+        EXPECT_EQ(predicted, ReadJson(given)) << modality;
+        ASSERT_EQ(predicted.size(), labels.size());
+        double sum_deg = 0;
+        for (size_t k = 0; k < labels.size(); ++k) {
+            double dot = 0;
+            for (int i = 0; i < 3; ++i)
+                dot += predicted[k]["stem_to_tip"][i].get<double>() * labels[k]["stem_to_tip"][i].get<double>();
+            sum_deg += std::acos(std::clamp(dot, -1.0, 1.0)) * 180 / 3.141592653589793;
+        }
+        EXPECT_LT(sum_deg / labels.size(), 30) << modality;
+    }
 }
 
 }  // namespace

@@ -78,7 +78,7 @@ TEST(EstimatorSmokeTest, RenderTrainEvalPredict) {
     ASSERT_FALSE(boxes.empty());
     std::ofstream(dir / "boxes.json") << boxes.dump();
     const CommandResult predict =
-        RunBerrysynth("predict " + Quoted(model) + " --rgb " + Quoted(data / "rgb/000000.png") + " --depth " +
+        RunBerrysynth("predict --model " + Quoted(model) + " --rgb " + Quoted(data / "rgb/000000.png") + " --depth " +
                       Quoted(data / "depth/000000.png") + " --boxes " + Quoted(dir / "boxes.json") + " -o " +
                       Quoted(dir / "predicted.json"));
     ASSERT_EQ(predict.exit_code, 0) << predict.output;
