@@ -242,6 +242,26 @@ TEST(EstimatorDeployTest, TrainResumedAfterKillNineEqualsAnUninterruptedRun) {
     EXPECT_EQ(vectors[0], vectors[1]);
 }
 
+// train's --depth-reference and --crop-jitter reach the training: with one torch thread the same
+// options give the same model bit for bit, so a model trained with either changed predicts
+// other vectors for the same boxes.
+TEST(EstimatorDeployTest, TrainDepthReferenceAndCropJitterChangeTheModel) {
+    const fs::path dir = ScratchDir();
+    const fs::path data = Render(dir, 3);
+    const auto vectors = [&](const std::string& name, const std::string& options) {
+        const CommandResult p = RunBerrysynth(
+            "predict --model " + Quoted(TinyModel(dir / name, data, options)) + " --rgb " +
+            Quoted(data / "rgb/000000.png") + " --depth " + Quoted(data / "depth/000000.png") +
+            " --boxes " + Quoted(data / "annotations.json"));
+        EXPECT_EQ(p.exit_code, 0) << p.output;
+        return p.output;
+    };
+    const std::string mask = vectors("mask", "--depth-reference mask");
+    EXPECT_EQ(vectors("default", ""), mask) << "mask is the default";
+    EXPECT_NE(vectors("box", "--depth-reference box"), mask);
+    EXPECT_NE(vectors("jitter", "--augment --crop-jitter 0.2"), vectors("augment", "--augment"));
+}
+
 // predict without --model takes the shipped model for its inputs (assets/models/rgbd.pt with
 // depth, rgb.pt without), and both are trained models: on a frame of the paper's test their
 // vectors are near the labels (the shipped models' mean on the whole paper test is 12-14 deg).

@@ -1,14 +1,16 @@
 #!/usr/bin/env python3
 """The table of `tools/bench/estimator --generalisation`, from the eval folders it wrote.
 
-usage: generalisation_table.py OUT SET...   (SET = name=spec; OUT/sets/NAME the rendered set,
-OUT/eval/NAME_rgbd and NAME_rgb the `berrysynth eval` folders)
+usage: generalisation_table.py OUT NAME...   (OUT/sets/NAME the rendered set, OUT/eval/NAME_rgbd
+and NAME_rgb the `berrysynth eval` folders)
 
 Prints one row per test set (RGB-D and RGB: mean, median, p90, under 10 / 20 deg, n, dropped,
 and the mean with boxes jittered by 10 %), the targets of issue 23 checked against the paper
 test (in-distribution), and breakdowns of the errors by asset source, shape class, visibility
-and the body's length/width, read from each set's annotations.json and the eval's
-predictions.json (an independent join: nothing here reuses berrysynth's code).
+and length/width, read from each set's annotations.json and the eval's predictions.json (an
+independent join: nothing here reuses berrysynth's code). Length/width is the annotation's
+fruit.length_m / fruit.width_m for every source: the width is the fruit's extent across its
+axis, sepals included where it has some, so a calyxed berry counts rounder than its body.
 """
 import json
 import os
@@ -21,11 +23,6 @@ def load(path):
         return json.load(f)
 
 
-def p90(xs):
-    s = sorted(xs)
-    return s[min(len(s) - 1, int(round(0.9 * (len(s) - 1))))] if s else float("nan")
-
-
 def summary(errors):
     if not errors:
         return None
@@ -36,31 +33,19 @@ def fruit_facts(set_dir):
     """annotation id -> (source, shape, visib_fract, length/width) of every fruit annotation."""
     data = load(os.path.join(set_dir, "annotations.json"))
     fruit_category = next(c["id"] for c in data["categories"] if c["name"] == "strawberry")
-    spec_dir = None
-    library_aspect = {}
-    for line_file in ("calyx.jsonl", "bare.jsonl"):
-        path = os.path.join("scenes/test/elsewhere", line_file)
-        if os.path.exists(path):
-            with open(path) as f:
-                for line in f:
-                    d = json.loads(line)
-                    library_aspect[os.path.basename(d["mesh"])] = (d.get("aspect"), d.get("format"))
     facts = {}
     for a in data["annotations"]:
         if a["category_id"] != fruit_category:
             continue
         asset = a.get("asset", "")
         fruit = a.get("fruit", {})
-        name = os.path.basename(asset)
         if asset.startswith("procedural:"):
             source, shape = "procedural", fruit.get("shape", "?")
-            aspect = fruit["length_m"] / fruit["width_m"] if "length_m" in fruit else None
-        elif name in library_aspect:
-            aspect, fmt = library_aspect[name]
-            source, shape = "made elsewhere (%s)" % fmt, name
+        elif asset.startswith("elsewhere/"):  # scenes/test/elsewhere's meshes, by format
+            source, shape = "made elsewhere (%s)" % os.path.splitext(asset)[1][1:], os.path.basename(asset)
         else:
-            source, shape = "mesh file", name
-            aspect = fruit["length_m"] / fruit["width_m"] if "length_m" in fruit else None
+            source, shape = "mesh file", os.path.basename(asset)
+        aspect = fruit["length_m"] / fruit["width_m"] if "length_m" in fruit else None
         facts[a["id"]] = (source, shape, a.get("visib_fract", 1.0), aspect)
     return facts
 
@@ -74,9 +59,9 @@ def breakdown(title, groups):
 
 
 def main():
-    out, sets = sys.argv[1], [s.split("=", 1) for s in sys.argv[2:]]
+    out, names = sys.argv[1], sys.argv[2:]
     metrics = {}
-    for name, _ in sets:
+    for name in names:
         for modality in ("rgbd", "rgb"):
             path = os.path.join(out, "eval", "%s_%s" % (name, modality), "metrics.json")
             if os.path.exists(path):
@@ -94,7 +79,7 @@ def main():
     head = "%5s %6s %5s %4s %4s %9s" % ("mean", "median", "p90", "<10", "<20", "jitter10")
     print("%-18s %5s %7s | %-*s | %s" % ("", "", "", len(head), "RGB-D", "RGB"))
     print("%-18s %5s %7s | %s | %s" % ("test set", "n", "dropped", head, head))
-    for name, spec in sets:
+    for name in names:
         m = metrics.get((name, "rgbd")) or metrics.get((name, "rgb"))
         if m is None:
             continue
@@ -113,7 +98,7 @@ def main():
         m["samples_per_s_batch64"]) for mod, m in paper.items() if m]
     print("inference on the paper set: " + "; ".join(speed))
     print("\ntargets (issue 23; in-distribution = paper):")
-    for name, _ in sets:
+    for name in names:
         for mod, limit in (("rgbd", 12), ("rgb", 15)):
             m = metrics.get((name, mod))
             if m is None or m["n"] == 0:
@@ -134,7 +119,7 @@ def main():
             print("  %-18s %-5s %s" % (name, mod, "; ".join(notes)))
 
     print("\nbreakdowns (mean error, deg):")
-    for name, _ in sets:
+    for name in names:
         set_dir = os.path.join(out, "sets", name)
         facts = fruit_facts(set_dir)
         for mod in ("rgbd", "rgb"):
