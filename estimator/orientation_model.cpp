@@ -69,6 +69,7 @@ json InfoToJson(const ModelInfo& info) {
           {"counts", info.coverage.counts}}},
         {"camera", CameraToJson(info.camera)},
         {"dataset", info.dataset},
+        {"init", info.init},
         {"seed", info.seed},
         {"train_samples", info.train_samples},
         {"val_samples", info.val_samples},
@@ -110,6 +111,7 @@ ModelInfo InfoFromJson(const json& j) {
     }
     info.camera = CameraFromJson(j.at("camera"));
     info.dataset = j.at("dataset").get<std::string>();
+    info.init = j.value("init", "");  // files before train --init lack it
     info.seed = j.at("seed").get<uint64_t>();
     info.train_samples = j.at("train_samples").get<int64_t>();
     info.val_samples = j.at("val_samples").get<int64_t>();

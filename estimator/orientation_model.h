@@ -37,6 +37,7 @@ struct ModelInfo {
     Coverage coverage;               // of the training split
     scene::CameraIntrinsics camera;  // of the training set: predict's default intrinsics
     std::string dataset;             // the training dataset's path as given
+    std::string init;                // the model whose weights the training began from ("": fresh)
     uint64_t seed = 0;
     int64_t train_samples = 0, val_samples = 0;
     int epochs_run = 0, best_epoch = 0;

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "estimator/orientation_model.h"
 #include "estimator/sample_set.h"
@@ -11,10 +12,43 @@
 #include "tools/commands.h"
 
 namespace berrysynth::tools {
+namespace {
+
+// With --init the network is the given model's: a network option left out takes its value, one
+// given with another value is refused (the weights would not fit, or the crops would differ).
+void TakeNetworkOf(const estimator::ModelConfig& init, const std::string& path,
+                   const CLI::App& sub, estimator::ModelConfig& c) {
+    const auto take = [&](const char* option, auto& mine, const auto& theirs,
+                          const std::string& shown) {
+        if (sub.count(option) == 0) {
+            mine = theirs;
+        } else if (mine != theirs) {
+            ThrowBadInput(path + ": the model to start from has " + option + " " + shown +
+                          "; leave " + option + " out or train afresh without --init");
+        }
+    };
+    const auto g = [](double v) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%g", v);
+        return std::string(text);
+    };
+    take("--modality", c.modality, init.modality, estimator::ModalityName(init.modality));
+    take("--input-size", c.crop.input_size_px, init.crop.input_size_px,
+         std::to_string(init.crop.input_size_px));
+    take("--width", c.width, init.width, g(init.width));
+    take("--margin", c.crop.margin, init.crop.margin, g(init.crop.margin));
+    take("--dropout", c.dropout, init.dropout, g(init.dropout));
+    take("--no-batch-norm", c.batch_norm, init.batch_norm, init.batch_norm ? "off" : "on");
+    take("--camera-frame", c.ray_frame, init.ray_frame, init.ray_frame ? "off" : "on");
+    c.crop.depth_scale_m = init.crop.depth_scale_m;
+    c.crop.depth_clamp = init.crop.depth_clamp;
+}
+
+}  // namespace
 
 Command AddTrainCommand(CLI::App& app) {
     struct Args {
-        std::string dataset, model, modality = "rgbd", depth_reference = "mask";
+        std::string dataset, model, init, modality = "rgbd", depth_reference = "mask";
         estimator::ModelConfig config;
         estimator::TrainOptions train;
         estimator::SampleFilter filter;
@@ -102,12 +136,16 @@ Command AddTrainCommand(CLI::App& app) {
            "Torch threads (2 is ~1.3x faster on an idle machine, far slower on a busy one)")
         ->check(CLI::Range(1, 64))
         ->capture_default_str();
+    sub->add_option("--init", args->init,
+                    "Begin from this model's weights, not fresh ones: train a finished model "
+                    "further or fine-tune a shipped one on your data (its network options apply)")
+        ->check(CLI::ExistingFile);
     sub->add_flag("--resume", args->train.resume,
                   "Continue the training stopped at MODEL.pt.checkpoint (same dataset, options)");
     sub->add_flag("--force", args->force, "Start over, replacing a stopped training's checkpoint");
     sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
     return {
-        sub, [args] {
+        sub, [args, sub] {
             Args& a = *args;
             if (a.config.crop.input_size_px % 32 != 0) {
                 throw CLI::ValidationError("--input-size",
@@ -128,6 +166,12 @@ Command AddTrainCommand(CLI::App& app) {
             a.config.modality = estimator::ParseModality(a.modality);
             a.config.batch_norm = !a.no_batch_norm;
             a.config.ray_frame = !a.camera_frame;
+            std::optional<estimator::OrientationModel> init;
+            if (!a.init.empty()) {
+                init = estimator::OrientationModel::Load(a.init);
+                TakeNetworkOf(init->config(), a.init, *sub, a.config);
+                a.modality = estimator::ModalityName(a.config.modality);
+            }
             estimator::LoadStats stats;
             estimator::BoxOptions boxes;  // the annotations' boxes
             boxes.depth_reference = estimator::ParseDepthReference(a.depth_reference);
@@ -149,7 +193,10 @@ Command AddTrainCommand(CLI::App& app) {
                     static_cast<long long>(stats.dropped_area),
                     static_cast<long long>(a.filter.min_area_px), stats.seconds);
             }
-            estimator::OrientationModel model(a.config, a.train.seed);
+            estimator::OrientationModel model =
+                init ? std::move(*init) : estimator::OrientationModel(a.config, a.train.seed);
+            model.info().seed = a.train.seed;
+            model.info().init = a.init;
             model.info().filter = a.filter;
             model.info().dataset = a.dataset;
             if (!a.quiet) {

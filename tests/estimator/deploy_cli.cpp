@@ -262,6 +262,40 @@ TEST(EstimatorDeployTest, TrainDepthReferenceAndCropJitterChangeTheModel) {
     EXPECT_NE(vectors("jitter", "--augment --crop-jitter 0.2"), vectors("augment", "--augment"));
 }
 
+// train --init begins from a model's weights and takes its network: started from the shipped RGB
+// model and barely moved (lr 1e-9), the first epoch validates as the shipped model does on the
+// paper's berries; the same run from fresh weights does not. Network options that contradict
+// the model are refused.
+TEST(EstimatorDeployTest, TrainInitBeginsFromTheGivenModel) {
+    const fs::path dir = ScratchDir();
+    const fs::path data = Render(dir, 4);
+    const fs::path shipped = SourceDir() / "assets/models/rgb.pt";
+    const auto first_val_mean = [&](const std::string& options) {
+        const CommandResult r = RunBerrysynth("train " + Quoted(data) + " -o " +
+                                              Quoted(dir / "m.pt") +
+                                              " --epochs 1 --lr 1e-9 --threads 1 " + options);
+        EXPECT_EQ(r.exit_code, 0) << r.output;
+        std::smatch m;
+        EXPECT_TRUE(std::regex_search(r.output, m, std::regex(R"(val mean +([0-9.]+) deg)")))
+            << r.output;
+        return m.empty() ? 0.0 : std::stod(m[1]);
+    };
+    const double init = first_val_mean("--init " + Quoted(shipped));  // rgb: the model's modality
+    const double fresh = first_val_mean("--modality rgb");
+    EXPECT_LT(init, 30);
+    EXPECT_GT(fresh, init + 15);
+    for (const std::string option : {"--modality rgbd", "--width 0.25"}) {
+        const CommandResult r = RunBerrysynth("train " + Quoted(data) + " -o " +
+                                              Quoted(dir / "refused.pt") + " --init " +
+                                              Quoted(shipped) + " " + option);
+        EXPECT_EQ(r.exit_code, 2) << r.output;
+        EXPECT_NE(r.output.find("the model to start from has " + option.substr(0, option.find(' '))),
+                  std::string::npos)
+            << r.output;
+        EXPECT_FALSE(fs::exists(dir / "refused.pt"));
+    }
+}
+
 // predict without --model takes the shipped model for its inputs (assets/models/rgbd.pt with
 // depth, rgb.pt without), and both are trained models: on a frame of the paper's test their
 // vectors are near the labels (the shipped models' mean on the whole paper test is 12-14 deg).
