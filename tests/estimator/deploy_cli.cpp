@@ -298,7 +298,7 @@ TEST(EstimatorDeployTest, TrainInitBeginsFromTheGivenModel) {
 
 // predict without --model takes the shipped model for its inputs (assets/models/rgbd.pt with
 // depth, rgb.pt without), and both are trained models: on a frame of the paper's test their
-// vectors are near the labels (the shipped models' mean on the whole paper test is 12-14 deg).
+// vectors are near the labels (the shipped models' mean on the whole paper test is 10-13 deg).
 TEST(EstimatorDeployTest, PredictWithoutModelUsesTheShippedOnes) {
     const fs::path dir = ScratchDir();
     const fs::path data = Render(dir, 1);
