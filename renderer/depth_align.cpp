@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 
 #include "scene/color.h"
 #include "scene/error.h"
@@ -19,51 +18,38 @@ cv::Mat AlignDepthToColor(const cv::Mat& depth_m, const scene::CameraIntrinsics&
     const auto ray = [&](double u, double v) {
         return Eigen::Vector3d((u - depth_camera.cx) / depth_camera.fx, (v - depth_camera.cy) / depth_camera.fy, 1);
     };
-    // Each depth pixel's footprint on the colour grid (its pixel's corners projected, widened by
-    // the margin, clipped; empty where it does not project) in parallel, then the nearest depth
-    // kept per colour pixel in one pass: the minimum does not depend on the order.
-    struct Footprint {
-        int x0 = 0, x1 = -1, y0 = 0, y1 = -1;
-        float z = 0;
-    };
-    std::vector<Footprint> footprints(depth_m.total());
-    cv::parallel_for_(cv::Range(0, depth_m.rows), [&](const cv::Range& band) {
-        for (int v = band.start; v < band.end; ++v) {
-            const float* row = depth_m.ptr<float>(v);
-            for (int u = 0; u < depth_m.cols; ++u) {
-                const double z = row[u];
-                if (z <= 0) continue;
-                const Eigen::Vector3d centre = color_from_depth * (z * ray(u, v));
-                if (centre.z() <= 0) continue;
-                double u0 = 1e30, v0 = 1e30, u1 = -1e30, v1 = -1e30;
-                bool projects = true;
-                for (const double du : {-0.5, 0.5}) {
-                    for (const double dv : {-0.5, 0.5}) {
-                        const auto uv = color_camera.Project(color_from_depth * (z * ray(u + du, v + dv)));
-                        if (!uv) {
-                            projects = false;
-                            continue;
-                        }
-                        u0 = std::min(u0, uv->x()), u1 = std::max(u1, uv->x());
-                        v0 = std::min(v0, uv->y()), v1 = std::max(v1, uv->y());
+    for (int v = 0; v < depth_m.rows; ++v) {
+        const float* row = depth_m.ptr<float>(v);
+        for (int u = 0; u < depth_m.cols; ++u) {
+            const double z = row[u];
+            if (z <= 0) continue;
+            const Eigen::Vector3d centre = color_from_depth * (z * ray(u, v));
+            if (centre.z() <= 0) continue;
+            double u0 = 1e30, v0 = 1e30, u1 = -1e30, v1 = -1e30;
+            bool projects = true;
+            for (const double du : {-0.5, 0.5}) {
+                for (const double dv : {-0.5, 0.5}) {
+                    const auto uv = color_camera.Project(color_from_depth * (z * ray(u + du, v + dv)));
+                    if (!uv) {
+                        projects = false;
+                        continue;
                     }
+                    u0 = std::min(u0, uv->x()), u1 = std::max(u1, uv->x());
+                    v0 = std::min(v0, uv->y()), v1 = std::max(v1, uv->y());
                 }
-                if (!projects) continue;
-                // Pixel centres (integers) within the margin of [u0, u1] x [v0, v1], clipped.
-                Footprint& f = footprints[static_cast<size_t>(v) * depth_m.cols + u];
-                f.x0 = std::max(0, static_cast<int>(std::ceil(u0 - kAlignMarginPx)));
-                f.x1 = std::min(color_camera.width - 1, static_cast<int>(std::floor(u1 + kAlignMarginPx)));
-                f.y0 = std::max(0, static_cast<int>(std::ceil(v0 - kAlignMarginPx)));
-                f.y1 = std::min(color_camera.height - 1, static_cast<int>(std::floor(v1 + kAlignMarginPx)));
-                f.z = static_cast<float>(centre.z());
             }
-        }
-    });
-    for (const Footprint& f : footprints) {
-        for (int y = f.y0; y <= f.y1; ++y) {
-            float* o = out.ptr<float>(y);
-            for (int x = f.x0; x <= f.x1; ++x) {
-                if (o[x] == 0 || f.z < o[x]) o[x] = f.z;
+            if (!projects) continue;
+            // Pixel centres (integers) within the margin of [u0, u1] x [v0, v1], clipped.
+            const int x0 = std::max(0, static_cast<int>(std::ceil(u0 - kAlignMarginPx)));
+            const int x1 = std::min(color_camera.width - 1, static_cast<int>(std::floor(u1 + kAlignMarginPx)));
+            const int y0 = std::max(0, static_cast<int>(std::ceil(v0 - kAlignMarginPx)));
+            const int y1 = std::min(color_camera.height - 1, static_cast<int>(std::floor(v1 + kAlignMarginPx)));
+            const float zc = static_cast<float>(centre.z());
+            for (int y = y0; y <= y1; ++y) {
+                float* o = out.ptr<float>(y);
+                for (int x = x0; x <= x1; ++x) {
+                    if (o[x] == 0 || zc < o[x]) o[x] = zc;
+                }
             }
         }
     }
@@ -90,33 +76,30 @@ cv::Mat ColorAtDepth(const cv::Mat& depth_m, const scene::CameraIntrinsics& dept
     const Eigen::Matrix3d rotation = color_from_depth.linear();
     const Eigen::Vector3d translation = color_from_depth.translation();
     cv::Mat out(depth_m.size(), CV_8UC3, cv::Scalar(128, 128, 128));
-    // Each depth pixel writes only itself: rows in parallel.
-    cv::parallel_for_(cv::Range(0, depth_m.rows), [&](const cv::Range& band) {
-        for (int v = band.start; v < band.end; ++v) {
-            const float* row = depth_m.ptr<float>(v);
-            cv::Vec3b* o = out.ptr<cv::Vec3b>(v);
-            for (int u = 0; u < depth_m.cols; ++u) {
-                const double z = row[u];
-                if (z <= 0) continue;
-                // The depth stream is a pinhole (rectified): its rays need no undistortion.
-                const Eigen::Vector3d ray((u - depth_camera.cx) / depth_camera.fx, (v - depth_camera.cy) / depth_camera.fy, 1);
-                const auto uv = color_camera.Project(rotation * (z * ray) + translation);
-                if (!uv || !color_camera.InImage(*uv)) continue;
-                const int x = std::clamp(static_cast<int>(std::lround(uv->x())), 0, color_camera.width - 1);
-                const int y = std::clamp(static_cast<int>(std::lround(uv->y())), 0, color_camera.height - 1);
-                if (color_bgr.type() == CV_8UC3) {
-                    const cv::Vec3b c = color_bgr.at<cv::Vec3b>(y, x);
-                    o[u] = {ungain[0][c[0]], ungain[1][c[1]], ungain[2][c[2]]};
-                    continue;
-                }
-                const cv::Vec3f c = color_bgr.at<cv::Vec3f>(y, x);  // linear, gain applied, unclipped
-                for (int k = 0; k < 3; ++k) {
-                    const float linear = c[k] >= 1 ? 1.0f : std::max(0.0f, c[k]) / gain_rgb[2 - k];  // clipped stays clipped
-                    o[u][k] = static_cast<uint8_t>(std::lround(255 * scene::LinearToSrgb(std::min(1.0f, linear))));
-                }
+    for (int v = 0; v < depth_m.rows; ++v) {
+        const float* row = depth_m.ptr<float>(v);
+        cv::Vec3b* o = out.ptr<cv::Vec3b>(v);
+        for (int u = 0; u < depth_m.cols; ++u) {
+            const double z = row[u];
+            if (z <= 0) continue;
+            // The depth stream is a pinhole (rectified): its rays need no undistortion.
+            const Eigen::Vector3d ray((u - depth_camera.cx) / depth_camera.fx, (v - depth_camera.cy) / depth_camera.fy, 1);
+            const auto uv = color_camera.Project(rotation * (z * ray) + translation);
+            if (!uv || !color_camera.InImage(*uv)) continue;
+            const int x = std::clamp(static_cast<int>(std::lround(uv->x())), 0, color_camera.width - 1);
+            const int y = std::clamp(static_cast<int>(std::lround(uv->y())), 0, color_camera.height - 1);
+            if (color_bgr.type() == CV_8UC3) {
+                const cv::Vec3b c = color_bgr.at<cv::Vec3b>(y, x);
+                o[u] = {ungain[0][c[0]], ungain[1][c[1]], ungain[2][c[2]]};
+                continue;
+            }
+            const cv::Vec3f c = color_bgr.at<cv::Vec3f>(y, x);  // linear, gain applied, unclipped
+            for (int k = 0; k < 3; ++k) {
+                const float linear = c[k] >= 1 ? 1.0f : std::max(0.0f, c[k]) / gain_rgb[2 - k];  // clipped stays clipped
+                o[u][k] = static_cast<uint8_t>(std::lround(255 * scene::LinearToSrgb(std::min(1.0f, linear))));
             }
         }
-    });
+    }
     return out;
 }
 

@@ -85,111 +85,107 @@ StereoDepthResult ApplyStereoDepthModel(const StereoDepthInput& in, const Stereo
     StereoDepthResult out;
     out.depth_m = cv::Mat(rows, cols, CV_32F, cv::Scalar(0));
     out.reason = cv::Mat(rows, cols, CV_8U, cv::Scalar(0));
-    // Every pixel draws from its own stream and writes only itself: rows in parallel give the
-    // bytes of one thread.
-    cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& band) {
-        for (int y = band.start; y < band.end; ++y) {
-            const float* z_row = in.left_depth_m.ptr<float>(y);
-            const float* d_row = disparity.ptr<float>(y);
-            float* o = out.depth_m.ptr<float>(y);
-            uint8_t* why = out.reason.ptr<uint8_t>(y);
-            for (int x = 0; x < cols; ++x) {
-                const auto invalid = [&](DepthInvalid r) { why[x] = static_cast<uint8_t>(r); };
+    for (int y = 0; y < rows; ++y) {
+        const float* z_row = in.left_depth_m.ptr<float>(y);
+        const float* d_row = disparity.ptr<float>(y);
+        float* o = out.depth_m.ptr<float>(y);
+        uint8_t* why = out.reason.ptr<uint8_t>(y);
+        for (int x = 0; x < cols; ++x) {
+            const auto invalid = [&](DepthInvalid r) { why[x] = static_cast<uint8_t>(r); };
 
-                const float z = z_row[x];
-                if (!(z > 0)) {
-                    invalid(DepthInvalid::kNoSurface);
-                    continue;
-                }
-                double d = d_row[x];
-                if (d > d_max) {
-                    invalid(DepthInvalid::kTooNear);
-                    continue;
-                }
-                // The match of (x, y) sits at x - d in the right image (§2.4).
-                const double x_right = x - d;
-                if (p.invalid_band && x_right < 0) {
-                    invalid(DepthInvalid::kBand);
-                    continue;
-                }
-                if (p.occlusion && x_right >= -0.5) {
-                    const int xr = std::min(cols - 1, static_cast<int>(std::floor(x_right + 0.5)));
-                    const float zr = in.right_depth_m.at<float>(y, xr);
-                    if (zr > 0 && fb / zr - d > p.lr_tolerance_px) {
-                        invalid(DepthInvalid::kOccluded);
-                        continue;
-                    }
-                }
-                // One stream per pixel, keyed by its index, with a fixed number of draws taken before
-                // any random branch: the deterministic tests above need none.
-                scene::Rng rng(scene::SplitMix64(base ^ (static_cast<uint64_t>(y) * cols + x)));
-                const double n = rng.Normal();
-                const double u_speckle = rng.Uniform(), u_edge = rng.Uniform();
-                const double u_flying = rng.Uniform(), w_flying = rng.Uniform();
-                const double u_texture = rng.Uniform();
-                // Discontinuities: a plane of any slant has zero second differences of disparity,
-                // so the largest one through the pixel (horizontal, vertical, both diagonals) finds
-                // steps and folds without flagging tilted ground. Its neighbours' range decides how
-                // far a flying pixel may land.
-                const auto disparity_at = [&](int xx, int yy) { return disparity.at<float>(yy, xx); };
-                double second = 0;
-                float lo = d_row[x], hi = d_row[x];
-                for (const auto& [dx, dy] :
-                     {std::pair{1, 0}, std::pair{0, 1}, std::pair{1, 1}, std::pair{1, -1}}) {
-                    const int xa = x - dx, ya = y - dy, xb = x + dx, yb = y + dy;
-                    if (xa < 0 || xb >= cols || std::min(ya, yb) < 0 || std::max(ya, yb) >= rows)
-                        continue;
-                    const float a = disparity_at(xa, ya), b = disparity_at(xb, yb);
-                    second = std::max(second, std::abs(a - 2.0 * d_row[x] + b));
-                    lo = std::min({lo, a, b}), hi = std::max({hi, a, b});
-                }
-                if (second > p.edge_threshold_px) {
-                    if (u_edge < p.edge_dropout_probability) {
-                        invalid(DepthInvalid::kEdge);
-                        continue;
-                    }
-                    // A block matcher's window straddles both surfaces: somewhere in between.
-                    if (u_flying < p.flying_pixel_probability) d = lo + w_flying * (hi - lo);
-                }
-                if (u_speckle < p.speckle_dropout_probability) {
-                    invalid(DepthInvalid::kSpeckle);
-                    continue;
-                }
-                double s = p.subpixel_px;
-                if (has_color) {
-                    const cv::Vec3b bgr = in.color_bgr.at<cv::Vec3b>(y, x);
-                    const double luma = 0.114 * bgr[0] + 0.587 * bgr[1] + 0.299 * bgr[2];
-                    if (luma <= p.dark_luma) {
-                        if (u_texture < p.dark_dropout_probability) {
-                            invalid(DepthInvalid::kDark);
-                            continue;
-                        }
-                        s *= p.dark_subpixel_factor;
-                    } else if (luma >= p.specular_luma) {
-                        if (u_texture < p.specular_dropout_probability) {
-                            invalid(DepthInvalid::kSpecular);
-                            continue;
-                        }
-                        s *= p.specular_subpixel_factor;
-                    }
-                }
-                double d_measured = d + s * n;
-                if (p.disparity_step_px > 0) {
-                    d_measured = std::round(d_measured / p.disparity_step_px) * p.disparity_step_px;
-                }
-                if (d_measured > d_max) {
-                    invalid(DepthInvalid::kTooNear);
-                    continue;
-                }
-                if (d_measured <= 0 || d_measured < p.disparity_shift_px ||
-                    fb / d_measured > p.max_range_m) {
-                    invalid(DepthInvalid::kTooFar);
-                    continue;
-                }
-                o[x] = static_cast<float>(fb / d_measured);
+            const float z = z_row[x];
+            if (!(z > 0)) {
+                invalid(DepthInvalid::kNoSurface);
+                continue;
             }
+            double d = d_row[x];
+            if (d > d_max) {
+                invalid(DepthInvalid::kTooNear);
+                continue;
+            }
+            // The match of (x, y) sits at x - d in the right image (§2.4).
+            const double x_right = x - d;
+            if (p.invalid_band && x_right < 0) {
+                invalid(DepthInvalid::kBand);
+                continue;
+            }
+            if (p.occlusion && x_right >= -0.5) {
+                const int xr = std::min(cols - 1, static_cast<int>(std::floor(x_right + 0.5)));
+                const float zr = in.right_depth_m.at<float>(y, xr);
+                if (zr > 0 && fb / zr - d > p.lr_tolerance_px) {
+                    invalid(DepthInvalid::kOccluded);
+                    continue;
+                }
+            }
+            // One stream per pixel, keyed by its index, with a fixed number of draws taken before
+            // any random branch: the deterministic tests above need none.
+            scene::Rng rng(scene::SplitMix64(base ^ (static_cast<uint64_t>(y) * cols + x)));
+            const double n = rng.Normal();
+            const double u_speckle = rng.Uniform(), u_edge = rng.Uniform();
+            const double u_flying = rng.Uniform(), w_flying = rng.Uniform();
+            const double u_texture = rng.Uniform();
+            // Discontinuities: a plane of any slant has zero second differences of disparity,
+            // so the largest one through the pixel (horizontal, vertical, both diagonals) finds
+            // steps and folds without flagging tilted ground. Its neighbours' range decides how
+            // far a flying pixel may land.
+            const auto disparity_at = [&](int xx, int yy) { return disparity.at<float>(yy, xx); };
+            double second = 0;
+            float lo = d_row[x], hi = d_row[x];
+            for (const auto& [dx, dy] :
+                 {std::pair{1, 0}, std::pair{0, 1}, std::pair{1, 1}, std::pair{1, -1}}) {
+                const int xa = x - dx, ya = y - dy, xb = x + dx, yb = y + dy;
+                if (xa < 0 || xb >= cols || std::min(ya, yb) < 0 || std::max(ya, yb) >= rows)
+                    continue;
+                const float a = disparity_at(xa, ya), b = disparity_at(xb, yb);
+                second = std::max(second, std::abs(a - 2.0 * d_row[x] + b));
+                lo = std::min({lo, a, b}), hi = std::max({hi, a, b});
+            }
+            if (second > p.edge_threshold_px) {
+                if (u_edge < p.edge_dropout_probability) {
+                    invalid(DepthInvalid::kEdge);
+                    continue;
+                }
+                // A block matcher's window straddles both surfaces: somewhere in between.
+                if (u_flying < p.flying_pixel_probability) d = lo + w_flying * (hi - lo);
+            }
+            if (u_speckle < p.speckle_dropout_probability) {
+                invalid(DepthInvalid::kSpeckle);
+                continue;
+            }
+            double s = p.subpixel_px;
+            if (has_color) {
+                const cv::Vec3b bgr = in.color_bgr.at<cv::Vec3b>(y, x);
+                const double luma = 0.114 * bgr[0] + 0.587 * bgr[1] + 0.299 * bgr[2];
+                if (luma <= p.dark_luma) {
+                    if (u_texture < p.dark_dropout_probability) {
+                        invalid(DepthInvalid::kDark);
+                        continue;
+                    }
+                    s *= p.dark_subpixel_factor;
+                } else if (luma >= p.specular_luma) {
+                    if (u_texture < p.specular_dropout_probability) {
+                        invalid(DepthInvalid::kSpecular);
+                        continue;
+                    }
+                    s *= p.specular_subpixel_factor;
+                }
+            }
+            double d_measured = d + s * n;
+            if (p.disparity_step_px > 0) {
+                d_measured = std::round(d_measured / p.disparity_step_px) * p.disparity_step_px;
+            }
+            if (d_measured > d_max) {
+                invalid(DepthInvalid::kTooNear);
+                continue;
+            }
+            if (d_measured <= 0 || d_measured < p.disparity_shift_px ||
+                fb / d_measured > p.max_range_m) {
+                invalid(DepthInvalid::kTooFar);
+                continue;
+            }
+            o[x] = static_cast<float>(fb / d_measured);
         }
-    });
+    }
     return out;
 }
 
