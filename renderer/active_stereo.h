@@ -14,7 +14,9 @@
 //      with shot and read noise, to 8 bits.
 //   3. Matching (MatchIrPair). OpenCV's StereoSGBM (block cost, semi-global matching along 3
 //      paths, parabolic subpixel fit to 1/16 px, its fixed 3x3 median, the pseudo left-right
-//      check) at the depth stream's own resolution over the D4's 126 px search range, then the
+//      check) at the depth stream's own resolution over the D4's 126 px search range, its
+//      disparity refined to the SSD minimum of the matching window between the two images
+//      interpolated (the parabola locks to whole pixels, the .cpp says more), then the
 //      D4's post-processing controls as librealsense names them (STDepthControlGroup:
 //      second peak, texture difference and count, score, left-right agreement), in units of
 //      our own; then Min-Z, the range limit and the left band, and Z = f·B / d.

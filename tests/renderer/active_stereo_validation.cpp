@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <vector>
 
 #include "renderer/renderer.h"
 #include "scene/camera_presets.h"
@@ -133,6 +134,7 @@ double IntelRmsM(double z) { return z * z * 0.08 / (D435().depth.fx * D435().cam
 
 TEST(ActiveStereoTest, TexturelessWallRmsAgainstIntelsFormulaAndFill) {
     Renderer renderer(2);
+    std::vector<double> ratios;
     for (const double z : {0.3, 0.5, 1.0, 1.5, 2.0}) {
         scene::FrameDescription frame = DarkRoom();
         AddWall(frame, z);
@@ -140,18 +142,28 @@ TEST(ActiveStereoTest, TexturelessWallRmsAgainstIntelsFormulaAndFill) {
         const cv::Mat ideal = IdealDepth(renderer, frame);
         const Fill centre = Measure(measured, ideal, Centre(measured));
         const Fill whole = Measure(measured, ideal, {0, 0, measured.cols, measured.rows});
+        const double ratio = centre.plane_rms_m / IntelRmsM(z);
         std::printf("wall at %.1f m: RMS about the fitted plane %.3f mm, Intel Z^2 s/(f B) %.3f mm (ratio %.2f); "
                     "against ideal depth %.3f mm (bias included); fill %.1f %% centre, %.1f %% whole view\n",
-                    z, centre.plane_rms_m * 1e3, IntelRmsM(z) * 1e3, centre.plane_rms_m / IntelRmsM(z), centre.rms_m * 1e3,
-                    100 * centre.fill, 100 * whole.fill);
+                    z, centre.plane_rms_m * 1e3, IntelRmsM(z) * 1e3, ratio, centre.rms_m * 1e3, 100 * centre.fill,
+                    100 * whole.fill);
         // The target is Intel's figure within 30 %, NOT met: measured 2026-12-21 the
-        // ratio is 0.59, 1.76, 2.66, 3.40, 0.47 at these distances. StereoSGBM's parabolic
-        // subpixel fit locks to pixels, and a fronto-parallel wall has one disparity everywhere,
-        // so its error depends on that disparity's fraction. Only the order is pinned here.
-        EXPECT_GT(centre.plane_rms_m / IntelRmsM(z), 0.3) << z << " m";
-        EXPECT_LT(centre.plane_rms_m / IntelRmsM(z), 4.0) << z << " m";
+        // ratio is 0.41, 0.46, 0.42, 0.38, 0.35 at these distances (0.59, 1.76, 2.66, 3.40,
+        // 0.47 before MatchIrPair refined SGBM's pixel-locked disparity). The wall's disparity
+        // fractions are 0.17, 0.30, 0.65, 0.43, 0.83; the ratio no longer follows them. The
+        // matcher is some 2.5 times more precise than a D4 here, and not for want of IR noise:
+        // without any (ir_full_well_e 0) the ratios were 0.34-0.45, with 25 times the read
+        // noise 0.45-0.58. What remains is, as far as we can tell, the refinement's
+        // interpolation of the sharp, sparse dots (a 9x9 window holds about one). So the common
+        // factor is pinned here, not Intel's figure.
+        EXPECT_GT(ratio, 0.3) << z << " m";
+        EXPECT_LT(ratio, 0.6) << z << " m";
         EXPECT_GT(centre.fill, 0.9) << z << " m";
+        ratios.push_back(ratio);
     }
+    // No pixel locking: the ratio varies by less than 1.6 times over the five distances (it
+    // varied 7 times with SGBM's fit alone).
+    EXPECT_LT(*std::max_element(ratios.begin(), ratios.end()) / *std::min_element(ratios.begin(), ratios.end()), 1.6);
 }
 
 // The same frame and seed give the same bytes; another pattern seed moves the dots.
