@@ -21,6 +21,7 @@ constexpr double kDegree = kPi / 180;
 // Salts: the dot pattern (from the pattern seed) and the IR noise (from the frame's seed).
 constexpr uint64_t kPatternSalt = 0x4952444f54533031ULL;  // "IRDOTS01"
 constexpr uint64_t kIrNoiseSalt = 0x49524e4f49534531ULL;  // "IRNOISE1"
+constexpr uint64_t kSpeckleSalt = 0x5350454b4c453031ULL;  // "SPEKLE01"
 
 // The slide's pixel pitch and a dot's angular size (Gaussian sigma). The D4xx dot's size was
 // not found; 0.1° is about 0.7 px of a D435 640x480 stream, so that a dot covers a pixel or two
@@ -188,7 +189,9 @@ double IrReflectance(const scene::Instance& inst) {
 }
 
 cv::Mat ShadeIr(const IrSurface& s, const scene::FrameDescription& frame, const Emitter& emitter,
-                const DotPattern& pattern, const std::vector<double>& reflectance) {
+                const DotPattern& pattern, const std::vector<double>& reflectance, double speckle_contrast,
+                uint64_t seed, int imager) {
+    const uint64_t speckle_base = scene::SplitMix64(seed ^ kSpeckleSalt);
     const scene::CameraIntrinsics& k = frame.camera;
     BERRYSYNTH_CHECK(!frame.lights.empty() && !frame.lights[0].directional && frame.lights[0].shadows);
     BERRYSYNTH_CHECK(reflectance.size() == frame.instances.size());
@@ -232,11 +235,20 @@ cv::Mat ShadeIr(const IrSurface& s, const scene::FrameDescription& frame, const 
     cv::Mat out(k.height, k.width, CV_32F, cv::Scalar(0));
     const cv::Mat& emitter_lit = s.lit[0];
     for (int y = 0; y < k.height; ++y) {
+        scene::Rng rng(scene::SplitMix64(speckle_base ^ (static_cast<uint64_t>(imager) << 32 | static_cast<uint64_t>(y))));
         const float* z_row = s.depth_m.ptr<float>(y);
         const uint16_t* id_row = s.instance_ids.ptr<uint16_t>(y);
         const cv::Vec3f* n_row = s.normals.ptr<cv::Vec3f>(y);
         float* o = out.ptr<float>(y);
         for (int x = 0; x < k.width; ++x) {
+            // Laser speckle: the imagers, 50 mm apart, see independent grain, so the two images of
+            // a dot differ, which is what limits a real matcher's subpixel precision. Without it
+            // this one is 2.5 times more precise than Intel's Z^2 0.08 / (f B) on a textureless
+            // wall; speckle_contrast 0.2 (chosen among 0, 0.2, 0.4, 0.6 on that test) brings the
+            // RMS to 0.91-1.05 of it at 0.3-2 m. Gaussian rather than the gamma statistics of
+            // partially developed speckle, and grain per pixel: our simplifications. Drawn for
+            // every pixel, so that the streams stay aligned whatever the scene.
+            const float grain = static_cast<float>(std::max(0.0, 1 + speckle_contrast * rng.Normal()));
             const float z = z_row[x];
             if (!(z > 0)) continue;
             const Surface& m = by_id.at(id_row[x]);
@@ -280,7 +292,7 @@ cv::Mat ShadeIr(const IrSurface& s, const scene::FrameDescription& frame, const 
                         const float* r1 = pattern.slide.ptr<float>(w0 + 1);
                         const float dot = (1 - fw) * ((1 - fu) * r0[u0] + fu * r0[u0 + 1]) + fw * ((1 - fu) * r1[u0] + fu * r1[u0 + 1]);
                         const float r2 = std::max(d.squaredNorm(), 1e-6f);
-                        if (dot > 0) c += shade(d / std::sqrt(r2), power * dot / r2);
+                        if (dot > 0) c += shade(d / std::sqrt(r2), power * dot / r2) * grain;
                     }
                 }
             }

@@ -9,8 +9,8 @@
 //   2. IR pair (ShadeIr, ExposeIr). Each imager's view, from its own pose (the left one is the
 //      depth stream, the right one +baseline along x), shaded in the near infrared with the
 //      lighting pass's BRDF (renderer/rasterizer.cpp: Lambert plus GGX) under the projected dots,
-//      the frame's lights and its ambient, with an IR reflectance per material (IrReflectance),
-//      then exposed (an auto exposure on the left image's bright end, times ir_exposure)
+//      the frame's lights and its ambient, with an IR reflectance per material (IrReflectance)
+//      and the dots' laser speckle, independent in each imager, then exposed (an auto exposure on the left image's bright end, times ir_exposure)
 //      with shot and read noise, to 8 bits.
 //   3. Matching (MatchIrPair). OpenCV's StereoSGBM (block cost, semi-global matching along 3
 //      paths, parabolic subpixel fit to 1/16 px, its fixed 3x3 median, the pseudo left-right
@@ -69,9 +69,12 @@ double IrReflectance(const scene::Instance& instance);
 
 // The linear IR radiance seen by the imager of `frame` (its camera, pose, lights with
 // lights[0] the emitter, ambient), in the lighting pass's units (a white Lambert surface facing
-// a light of intensity 1 shows 1). `reflectance`: IrReflectance per instance, in order.
+// a light of intensity 1 shows 1). `reflectance`: IrReflectance per instance, in order. The
+// dots carry laser speckle of `speckle_contrast`, drawn per pixel from `seed` and `imager`
+// (0 left, 1 right): each imager sees its own grain.
 cv::Mat ShadeIr(const IrSurface& surface, const scene::FrameDescription& frame, const Emitter& emitter,
-                const DotPattern& pattern, const std::vector<double>& reflectance);
+                const DotPattern& pattern, const std::vector<double>& reflectance, double speckle_contrast,
+                uint64_t seed, int imager);
 
 struct IrPair {
     cv::Mat left, right;  // CV_8U

@@ -307,7 +307,7 @@ cv::Mat Renderer::MeasureActiveStereo(const scene::FrameDescription& depth_frame
     std::vector<double> reflectance;
     for (const scene::Instance& inst : depth_frame.instances) reflectance.push_back(IrReflectance(inst));
     std::array<cv::Mat, 2> radiance;
-    const auto shade = [&](int i) { radiance[i] = ShadeIr(view[i], imager[i], emitter[i], *pattern_, reflectance); };
+    const auto shade = [&](int i) { radiance[i] = ShadeIr(view[i], imager[i], emitter[i], *pattern_, reflectance, m.speckle_contrast, seed, i); };
     worker_->Beside([&] { shade(1); }, [&] { shade(0); });
     const double gain = IrExposureGain(radiance[0], m);
     std::array<cv::Mat, 2> ir;

@@ -128,6 +128,10 @@ struct StereoModel {
     double ir_exposure = 1.0;
     double ir_full_well_e = 9000;
     double ir_read_noise_e = 4;
+    // The laser dots' speckle: each imager sees its own grain (the imagers are 50 mm apart), a
+    // dot's irradiance times max(0, 1 + c N(0, 1)) per pixel. 0.2 matches Intel's depth RMS
+    // (renderer/active_stereo.cpp says how it was chosen).
+    double speckle_contrast = 0.2;
     // The matcher (OpenCV StereoSGBM) and the D4 post-processing controls, named as
     // librealsense's advanced mode names them (STDepthControlGroup) in units of our own.
     double block_size_px = 9;            // the matching window's side, odd

@@ -930,6 +930,7 @@ std::span<const StereoSetting> StereoSettings() {
         {"ir_exposure", &StereoModel::ir_exposure, kActiveStereo},
         {"ir_full_well_e", &StereoModel::ir_full_well_e, kActiveStereo},
         {"ir_read_noise_e", &StereoModel::ir_read_noise_e, kActiveStereo},
+        {"speckle_contrast", &StereoModel::speckle_contrast, kActiveStereo},
         {"block_size_px", &StereoModel::block_size_px, kActiveStereo},
         {"second_peak_threshold", &StereoModel::second_peak_threshold, kActiveStereo},
         {"texture_difference_threshold", &StereoModel::texture_difference_threshold, kActiveStereo},

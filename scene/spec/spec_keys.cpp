@@ -131,6 +131,7 @@ constexpr Key kSpecKeys[] = {
     {"sensor.stereo", "ir_exposure", kScalar, {0.01, 100}, "1"},
     {"sensor.stereo", "ir_full_well_e", kScalar, {0, 1e7}, "9000"},
     {"sensor.stereo", "ir_read_noise_e", kScalar, {0, 1e4}, "4"},
+    {"sensor.stereo", "speckle_contrast", kScalar, kFraction, "0.2"},
     {"sensor.stereo", "block_size_px", kScalar, {1, 21}, "9"},
     {"sensor.stereo", "second_peak_threshold", kScalar, {0, 99}, "10"},
     {"sensor.stereo", "texture_difference_threshold", kScalar, {0, 255}, "6"},

@@ -147,17 +147,17 @@ TEST(ActiveStereoTest, TexturelessWallRmsAgainstIntelsFormulaAndFill) {
                     "against ideal depth %.3f mm (bias included); fill %.1f %% centre, %.1f %% whole view\n",
                     z, centre.plane_rms_m * 1e3, IntelRmsM(z) * 1e3, ratio, centre.rms_m * 1e3, 100 * centre.fill,
                     100 * whole.fill);
-        // The target is Intel's figure within 30 %, NOT met: measured 2026-12-21 the
-        // ratio is 0.41, 0.46, 0.42, 0.38, 0.35 at these distances (0.59, 1.76, 2.66, 3.40,
-        // 0.47 before MatchIrPair refined SGBM's pixel-locked disparity). The wall's disparity
-        // fractions are 0.17, 0.30, 0.65, 0.43, 0.83; the ratio no longer follows them. The
-        // matcher is some 2.5 times more precise than a D4 here, and not for want of IR noise:
-        // without any (ir_full_well_e 0) the ratios were 0.34-0.45, with 25 times the read
-        // noise 0.45-0.58. What remains is, as far as we can tell, the refinement's
-        // interpolation of the sharp, sparse dots (a 9x9 window holds about one). So the common
-        // factor is pinned here, not Intel's figure.
-        EXPECT_GT(ratio, 0.3) << z << " m";
-        EXPECT_LT(ratio, 0.6) << z << " m";
+        // The target: Intel's figure within 30 %. Measured 2026-12-21 the ratio is 1.05,
+        // 0.98, 1.05, 0.91, 0.99 at these distances with the default speckle_contrast 0.2, the
+        // one figure chosen on this test (0, 0.2, 0.4 and 0.6 gave ratios near 0.4, 1.0, 2.0 and
+        // 3.0 at every distance). Without speckle the matcher is some 2.5 times more precise
+        // than a D4 (0.41, 0.46, 0.42, 0.38, 0.35), and not for want of shot or read noise (none
+        // at all: 0.34-0.45); before MatchIrPair refined SGBM's pixel-locked disparity the
+        // ratios followed the wall's disparity fraction (0.59, 1.76, 2.66, 3.40, 0.47 for
+        // fractions 0.17, 0.30, 0.65, 0.43, 0.83). What the test checks beyond the calibration is
+        // that one contrast gives Intel's Z^2 growth over the whole range.
+        EXPECT_GT(ratio, 0.7) << z << " m";
+        EXPECT_LT(ratio, 1.3) << z << " m";
         EXPECT_GT(centre.fill, 0.9) << z << " m";
         ratios.push_back(ratio);
     }
