@@ -10,8 +10,8 @@
 //      depth stream, the right one +baseline along x), shaded in the near infrared with the
 //      lighting pass's BRDF (renderer/rasterizer.cpp: Lambert plus GGX) under the projected dots,
 //      the frame's lights and its ambient, with an IR reflectance per material (IrReflectance)
-//      and the dots' laser speckle, independent in each imager, then exposed (an auto exposure on the left image's bright end, times ir_exposure)
-//      with shot and read noise, to 8 bits.
+//      and the dots' laser speckle, independent in each imager, then exposed (an auto exposure
+//      on the left image's bright end, times ir_exposure) with shot and read noise, to 8 bits.
 //   3. Matching (MatchIrPair). OpenCV's StereoSGBM (block cost, semi-global matching along 3
 //      paths, parabolic subpixel fit to 1/16 px, its fixed 3x3 median, the pseudo left-right
 //      check) at the depth stream's own resolution over the D4's 126 px search range, its
