@@ -57,10 +57,6 @@ Eigen::Vector2d Undistort(const CameraIntrinsics& k, const Eigen::Vector2d& xy_d
     return p;
 }
 
-Eigen::Vector2d CameraIntrinsics::PinholeProject(const Eigen::Vector2d& xy) const {
-    return {fx * xy.x() + cx, fy * xy.y() + cy};
-}
-
 std::optional<Eigen::Vector2d> CameraIntrinsics::Project(const Eigen::Vector3d& p_cam) const {
     if (p_cam.z() <= 0) return std::nullopt;
     return PinholeProject(Distort(*this, p_cam.head<2>() / p_cam.z()));
@@ -69,11 +65,6 @@ std::optional<Eigen::Vector2d> CameraIntrinsics::Project(const Eigen::Vector3d& 
 Eigen::Vector3d CameraIntrinsics::Unproject(const Eigen::Vector2d& uv) const {
     const Eigen::Vector2d xy = Undistort(*this, {(uv.x() - cx) / fx, (uv.y() - cy) / fy});
     return {xy.x(), xy.y(), 1.0};
-}
-
-bool CameraIntrinsics::InImage(const Eigen::Vector2d& uv) const {
-    // A point is in the image when it falls inside a pixel: [-0.5, W - 0.5) x [-0.5, H - 0.5).
-    return uv.x() >= -0.5 && uv.y() >= -0.5 && uv.x() < width - 0.5 && uv.y() < height - 0.5;
 }
 
 double CameraIntrinsics::HorizontalFovDeg() const {

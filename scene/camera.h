@@ -42,8 +42,11 @@ struct CameraIntrinsics {
     // The ray direction (z = 1) through pixel (u, v), undoing the distortion.
     Eigen::Vector3d Unproject(const Eigen::Vector2d& uv) const;
     // Pinhole only: normalised image coordinates to pixels, and back.
-    Eigen::Vector2d PinholeProject(const Eigen::Vector2d& xy) const;
-    bool InImage(const Eigen::Vector2d& uv) const;
+    Eigen::Vector2d PinholeProject(const Eigen::Vector2d& xy) const { return {fx * xy.x() + cx, fy * xy.y() + cy}; }
+    // A point is in the image when it falls inside a pixel: [-0.5, W - 0.5) x [-0.5, H - 0.5).
+    bool InImage(const Eigen::Vector2d& uv) const {
+        return uv.x() >= -0.5 && uv.y() >= -0.5 && uv.x() < width - 0.5 && uv.y() < height - 0.5;
+    }
     double HorizontalFovDeg() const;
     double VerticalFovDeg() const;
 };
