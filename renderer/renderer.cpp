@@ -267,9 +267,7 @@ cv::Mat Renderer::MeasureStereoDepth(const scene::FrameDescription& frame, Rende
     const Eigen::Vector3f gain = frame.color_sensor ? frame.color_sensor->gain_rgb : Eigen::Vector3f::Ones();
     const cv::Mat seen = ColorAtDepth(left_depth_m, s.stream, out.color_bgr, frame.camera, color_from_depth, gain);
     const StereoDepthParams params = StereoDepthParams::ForFrame(s);
-    StereoDepthInput input{left_depth_m, {}, seen};
-    if (params.occlusion) CastBeside(RightImagerFrame(depth_frame, params.baseline_m), ids, input.right_depth_m);
-    const cv::Mat measured = ApplyStereoDepthModel(input, params, frame.seed).depth_m;
+    const cv::Mat measured = ApplyStereoDepthModel({left_depth_m, seen}, params, frame.seed).depth_m;
     if (s.alignment == scene::DepthAlignment::kDepth) return measured;
     return AlignDepthToColor(measured, s.stream, frame.camera, color_from_depth);
 }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "renderer/ray_caster.h"
 #include "scene/error.h"
 #include "scene/rng.h"
 
@@ -38,6 +37,36 @@ cv::Mat Disparity(const cv::Mat& depth_m, double fb) {
     return d;
 }
 
+// The right imager's disparity, mapped forward from the left's (0 = nothing seen): on a rectified
+// pair the left pixel x of disparity d is seen at x - d in the right image, on the same row. Each
+// left pixel lands on the right column nearest to x - d; two neighbours on one surface (disparity
+// within 1 px) also cover the columns whose centres lie between their landing points, linearly
+// interpolated; a column keeps the largest disparity (the nearest surface).
+cv::Mat RightDisparity(const cv::Mat& disparity) {
+    const int cols = disparity.cols;
+    cv::Mat right(disparity.size(), CV_32F, cv::Scalar(0));
+    for (int y = 0; y < disparity.rows; ++y) {
+        const float* d = disparity.ptr<float>(y);
+        float* r = right.ptr<float>(y);
+        const auto keep = [&](int c, float value) {
+            if (c >= 0 && c < cols) r[c] = std::max(r[c], value);
+        };
+        for (int x = 0; x < cols; ++x) {
+            if (!(d[x] > 0)) continue;
+            const double c0 = x - d[x];
+            keep(static_cast<int>(std::floor(c0 + 0.5)), d[x]);
+            if (x + 1 == cols || !(d[x + 1] > 0) || std::abs(d[x + 1] - d[x]) >= 1) continue;
+            const double c1 = x + 1 - d[x + 1];
+            const int first = std::max(0, static_cast<int>(std::ceil(std::min(c0, c1))));
+            const int last = std::min(cols - 1, static_cast<int>(std::floor(std::max(c0, c1))));
+            for (int c = first; c <= last; ++c) {
+                keep(c, static_cast<float>(d[x] + (c - c0) / (c1 - c0) * (d[x + 1] - d[x])));
+            }
+        }
+    }
+    return right;
+}
+
 }  // namespace
 
 StereoDepthParams StereoDepthParams::Off() {
@@ -68,10 +97,6 @@ StereoDepthResult ApplyStereoDepthModel(const StereoDepthInput& in, const Stereo
     if (!p.enabled) return Ideal(in.left_depth_m);
     BERRYSYNTH_CHECK(p.fx_px > 0 && p.baseline_m > 0 && p.disparity_search_px > 0);
     const int rows = in.left_depth_m.rows, cols = in.left_depth_m.cols;
-    if (p.occlusion) {
-        BERRYSYNTH_CHECK(in.right_depth_m.type() == CV_32F &&
-                         in.right_depth_m.size() == in.left_depth_m.size());
-    }
     const bool has_color = !in.color_bgr.empty();
     if (has_color) {
         BERRYSYNTH_CHECK(in.color_bgr.type() == CV_8UC3 &&
@@ -79,6 +104,7 @@ StereoDepthResult ApplyStereoDepthModel(const StereoDepthInput& in, const Stereo
     }
     const double fb = p.fx_px * p.baseline_m;
     const cv::Mat disparity = Disparity(in.left_depth_m, fb);
+    const cv::Mat right_disparity = p.occlusion ? RightDisparity(disparity) : cv::Mat();
     const double d_max = p.disparity_shift_px + p.disparity_search_px;
     const uint64_t base = scene::SplitMix64(seed ^ kStereoSalt);
 
@@ -111,8 +137,7 @@ StereoDepthResult ApplyStereoDepthModel(const StereoDepthInput& in, const Stereo
             }
             if (p.occlusion && x_right >= -0.5) {
                 const int xr = std::min(cols - 1, static_cast<int>(std::floor(x_right + 0.5)));
-                const float zr = in.right_depth_m.at<float>(y, xr);
-                if (zr > 0 && fb / zr - d > p.lr_tolerance_px) {
+                if (right_disparity.at<float>(y, xr) - d > p.lr_tolerance_px) {
                     invalid(DepthInvalid::kOccluded);
                     continue;
                 }
@@ -187,34 +212,6 @@ StereoDepthResult ApplyStereoDepthModel(const StereoDepthInput& in, const Stereo
         }
     }
     return out;
-}
-
-scene::FrameDescription RightImagerFrame(const scene::FrameDescription& left_frame,
-                                         double baseline_m) {
-    scene::FrameDescription right = left_frame;
-    right.world_from_camera = left_frame.world_from_camera * Eigen::Translation3d(baseline_m, 0, 0);
-    return right;
-}
-
-cv::Mat CastRightImagerDepth(RayCaster& caster, const scene::FrameDescription& left_frame,
-                             double baseline_m) {
-    cv::Mat ids, depth_m;
-    caster.Cast(RightImagerFrame(left_frame, baseline_m), ids, depth_m);
-    return depth_m;
-}
-
-StereoDepthResult SimulateStereoDepth(RayCaster& caster, const scene::FrameDescription& left_frame,
-                                      const cv::Mat& left_depth_m, const cv::Mat& color_bgr,
-                                      const StereoDepthParams& params, uint64_t seed) {
-    BERRYSYNTH_CHECK(left_depth_m.rows == left_frame.camera.height &&
-                     left_depth_m.cols == left_frame.camera.width);
-    StereoDepthInput input;
-    input.left_depth_m = left_depth_m;
-    input.color_bgr = color_bgr;
-    if (params.enabled && params.occlusion) {
-        input.right_depth_m = CastRightImagerDepth(caster, left_frame, params.baseline_m);
-    }
-    return ApplyStereoDepthModel(input, params, seed);
 }
 
 }  // namespace berrysynth::renderer

@@ -8,9 +8,12 @@
 //   1. no surface (Z = 0)                                                        → 0
 //   2. nearer than Min-Z: d > disparity_shift_px + disparity_search_px (126)     → 0
 //   3. invalid band: u − d < 0 (the point lies outside the right image)          → 0
-//   4. occlusion shadow: the right imager's ideal depth at u − d is nearer than Z by more than
-//      lr_tolerance_px of disparity (left-right consistency; a second cast from the right pose)
-//                                                                                → 0
+//   4. occlusion shadow: the right imager sees something nearer at u − d, by more than
+//      lr_tolerance_px of disparity (left-right consistency). The right imager's disparity is the
+//      left's mapped forward along the row (each surface lands at u − d; neighbours on one
+//      surface cover the columns between them; the nearest wins), which needs no second cast.
+//      A nearer surface that the left imager does not see itself is missed (a sliver between
+//      two occluders)                                                             → 0
 //   5. depth discontinuity (a second difference of disparity through the pixel above
 //      edge_threshold_px): dropped with edge_dropout_probability, else, with
 //      flying_pixel_probability, a random mix of the nearest and farthest disparity around it
@@ -36,8 +39,6 @@
 
 namespace berrysynth::renderer {
 
-class RayCaster;
-
 // The camera's stereo geometry, and the settings that a spec may draw per frame
 // (scene::StereoModel: their meaning and defaults).
 struct StereoDepthParams : scene::StereoModel {
@@ -58,8 +59,6 @@ struct StereoDepthParams : scene::StereoModel {
 
 struct StereoDepthInput {
     cv::Mat left_depth_m;   // CV_32F, ideal z-depth of the left imager (depth stream); 0 = none
-    cv::Mat right_depth_m;  // CV_32F, same size, ideal z-depth from the right imager's pose;
-                            // may stay empty when params.occlusion is false
     cv::Mat color_bgr;      // optional CV_8UC3 seen from the left imager: dark/specular dropout
 };
 
@@ -88,22 +87,5 @@ struct StereoDepthResult {
 
 StereoDepthResult ApplyStereoDepthModel(const StereoDepthInput& input,
                                         const StereoDepthParams& params, uint64_t seed);
-
-// The frame seen by the right IR imager: the same scene from world_from_camera translated by
-// +baseline_m along the camera's x axis, same intrinsics.
-scene::FrameDescription RightImagerFrame(const scene::FrameDescription& left_frame,
-                                         double baseline_m);
-// Its ideal depth (CV_32F), cast with `caster`.
-cv::Mat CastRightImagerDepth(RayCaster& caster, const scene::FrameDescription& left_frame,
-                             double baseline_m);
-
-// The whole model for a frame rendered from the depth stream's pose (left_frame's camera is the
-// depth stream, zero distortion): casts the right view (skipped when the model is off or the
-// occlusion test is) and applies the model to that render's ray-cast depth and colour. Pass the
-// frame's own seed (FrameDescription::seed); the model salts it, so its draws do not repeat the
-// sampler's.
-StereoDepthResult SimulateStereoDepth(RayCaster& caster, const scene::FrameDescription& left_frame,
-                                      const cv::Mat& left_depth_m, const cv::Mat& color_bgr,
-                                      const StereoDepthParams& params, uint64_t seed);
 
 }  // namespace berrysynth::renderer

@@ -93,7 +93,7 @@ struct StereoModel {
     double max_range_m = 10.0;
 
     bool invalid_band = true;
-    bool occlusion = true;  // needs StereoDepthInput::right_depth_m
+    bool occlusion = true;
     // The right image must see something nearer by this much disparity to count as occluding:
     // below a pixel a block matcher cannot tell the two surfaces apart anyway (our choice).
     double lr_tolerance_px = 1.0;

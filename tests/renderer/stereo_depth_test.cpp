@@ -8,7 +8,6 @@
 #include <fstream>
 #include <numbers>
 
-#include "renderer/ray_caster.h"
 #include "renderer/renderer.h"
 #include "scene/camera_presets.h"
 #include "tests/renderer/test_scenes.h"
@@ -78,13 +77,12 @@ scene::FrameDescription WallFrame(double wall_z_m) {
 
 struct Pipeline {
     Renderer renderer{2};
-    RayCaster caster{2};
     RenderedFrame left;
 
     StereoDepthResult Run(const scene::FrameDescription& frame, const StereoDepthParams& params,
                           uint64_t seed) {
         left = renderer.Render(frame);
-        return SimulateStereoDepth(caster, frame, left.depth_m, left.color_bgr, params, seed);
+        return ApplyStereoDepthModel({left.depth_m, left.color_bgr}, params, seed);
     }
 };
 
@@ -277,7 +275,6 @@ TEST(StereoDepthTest, OffReturnsTheIdealDepth) {
 StereoDepthInput Flat(int width, int height, float z_m, const cv::Vec3b& bgr) {
     StereoDepthInput in;
     in.left_depth_m = cv::Mat(height, width, CV_32F, cv::Scalar(z_m));
-    in.right_depth_m = in.left_depth_m.clone();
     in.color_bgr = cv::Mat(height, width, CV_8UC3, cv::Scalar(bgr[0], bgr[1], bgr[2]));
     return in;
 }
