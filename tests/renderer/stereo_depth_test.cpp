@@ -319,6 +319,27 @@ TEST(StereoDepthModelTest, SeedDecidesEverything) {
     }
 }
 
+// The occlusion test maps the left disparity into the right image. A surface that recedes to the
+// right stretches there (1.8 columns a pixel here), so its pixels alone would leave gaps that the
+// background behind it shows through; neighbours on one surface cover the columns between them.
+TEST(StereoDepthModelTest, RecedingOccluderShadowsItsWholeBand) {
+    const StereoDepthParams p = Defaults();
+    const double fb = p.fx_px * p.baseline_m;
+    StereoDepthInput in;
+    in.left_depth_m = cv::Mat(4, 200, CV_32F, cv::Scalar(fb / 10));  // a wall at disparity 10
+    for (int x = 100; x < 140; ++x) in.left_depth_m.col(x).setTo(fb / (60 - 0.8 * (x - 100)));
+    // The occluder lands on right columns 40 to 110.2: the wall's pixels 50-99 (at x - 10) are
+    // behind it there, 10-49 and 140 on are not.
+    const StereoDepthResult out = ApplyStereoDepthModel(in, p, 4);
+    for (int y = 0; y < 4; ++y) {
+        for (int x = 10; x < 200; ++x) {
+            if (x >= 100 && x < 140) continue;
+            const bool occluded = out.reason.at<uint8_t>(y, x) == static_cast<uint8_t>(DepthInvalid::kOccluded);
+            EXPECT_EQ(occluded, x >= 50 && x < 100) << "wall pixel " << x << " of row " << y;
+        }
+    }
+}
+
 TEST(StereoDepthModelTest, DarkAndSpecularPixelsDropOutAndScatterMore) {
     StereoDepthParams p = Defaults();
     p.speckle_dropout_probability = 0;
