@@ -11,8 +11,8 @@ namespace berrysynth::renderer {
 namespace {
 
 // The colour camera's projection, CameraIntrinsics::Project, with the pinhole case inlined (the
-// same values: the distortion of zero coefficients is the identity). Both loops below project
-// every depth pixel, the alignment five times.
+// same values: the distortion of zero coefficients is the identity). The loops below project
+// every depth pixel, the alignment its four corners.
 std::optional<Eigen::Vector2d> ProjectToColor(const scene::CameraIntrinsics& camera, bool distorted,
                                               const Eigen::Vector3d& p_cam) {
     if (distorted) return camera.Project(p_cam);
