@@ -21,8 +21,7 @@ constexpr int kWidth = 320, kHeight = 240;
 class BackdropTest : public ::testing::Test {
 protected:
     void SetUp() override {
-        dir_ = std::filesystem::temp_directory_path() / "berrysynth_backdrop_augmentation_test";
-        std::filesystem::remove_all(dir_);
+        dir_ = testing::ScratchDir();  // its own: ctest runs this fixture's tests at once
     }
     void TearDown() override { std::filesystem::remove_all(dir_); }
 
