@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "exporters/dataset_writer.h"
+#include "exporters/png_encoder.h"
 #include "scene/error.h"
 #include "scene/mesh_writer.h"
 
@@ -44,11 +44,7 @@ std::string BopJson(const Json& object) {
     return out + "\n}\n";
 }
 
-void WritePng(const cv::Mat& image, const fs::path& path) {
-    std::vector<uchar> bytes;
-    if (!cv::imencode(".png", image, bytes, {cv::IMWRITE_PNG_COMPRESSION, 1})) ThrowIo("cannot encode " + path.string());
-    WriteFileAtomically(path, std::string(bytes.begin(), bytes.end()));
-}
+void WritePng(const cv::Mat& image, const fs::path& path) { WriteFileAtomically(path, EncodePng(image)); }
 
 // The BOP file is the COCO file: a hard link costs no space; copy where links are refused
 // (another file system, or one without links).
