@@ -3,21 +3,19 @@
 #include <algorithm>
 #include <cmath>
 
-#include "renderer/distortion.h"
 #include "scene/color.h"
 #include "scene/error.h"
 
 namespace berrysynth::renderer {
 namespace {
 
-// The colour camera's projection, CameraIntrinsics::Project, with the pinhole case inlined (the
-// same values: the distortion of zero coefficients is the identity). The loops below project
-// every depth pixel, the alignment its four corners.
-std::optional<Eigen::Vector2d> ProjectToColor(const scene::CameraIntrinsics& camera, bool distorted,
-                                              const Eigen::Vector3d& p_cam) {
-    if (distorted) return camera.Project(p_cam);
-    if (p_cam.z() <= 0) return std::nullopt;
-    return camera.PinholeProject(p_cam.head<2>() / p_cam.z());
+// The colour camera to project with: the same, its model set to none where all its coefficients
+// are zero (the D435 preset's), so that Project's distortion test stops at the model rather than
+// reading the coefficients for each of the millions of points below.
+scene::CameraIntrinsics ProjectingCamera(const scene::CameraIntrinsics& camera) {
+    scene::CameraIntrinsics k = camera;
+    if (!k.HasDistortion()) k.distortion = scene::DistortionModel::kNone;
+    return k;
 }
 
 }  // namespace
@@ -28,7 +26,7 @@ cv::Mat AlignDepthToColor(const cv::Mat& depth_m, const scene::CameraIntrinsics&
     BERRYSYNTH_CHECK(depth_m.type() == CV_32F && depth_m.cols == depth_camera.width &&
                      depth_m.rows == depth_camera.height);
     cv::Mat out = cv::Mat::zeros(color_camera.height, color_camera.width, CV_32F);
-    const bool distorted = HasDistortion(color_camera);
+    const scene::CameraIntrinsics colour = ProjectingCamera(color_camera);
     // The depth stream is a pinhole (rectified): its rays need no undistortion's iterations.
     const auto ray = [&](double u, double v) {
         return Eigen::Vector3d((u - depth_camera.cx) / depth_camera.fx, (v - depth_camera.cy) / depth_camera.fy, 1);
@@ -44,7 +42,7 @@ cv::Mat AlignDepthToColor(const cv::Mat& depth_m, const scene::CameraIntrinsics&
             bool projects = true;
             for (const double du : {-0.5, 0.5}) {
                 for (const double dv : {-0.5, 0.5}) {
-                    const auto uv = ProjectToColor(color_camera, distorted, color_from_depth * (z * ray(u + du, v + dv)));
+                    const auto uv = colour.Project(color_from_depth * (z * ray(u + du, v + dv)));
                     if (!uv) {
                         projects = false;
                         continue;
@@ -91,7 +89,7 @@ cv::Mat ColorAtDepth(const cv::Mat& depth_m, const scene::CameraIntrinsics& dept
     const Eigen::Matrix3d rotation = color_from_depth.linear();
     const Eigen::Vector3d translation = color_from_depth.translation();
     cv::Mat out(depth_m.size(), CV_8UC3, cv::Scalar(128, 128, 128));
-    const bool distorted = HasDistortion(color_camera);
+    const scene::CameraIntrinsics colour = ProjectingCamera(color_camera);
     for (int v = 0; v < depth_m.rows; ++v) {
         const float* row = depth_m.ptr<float>(v);
         cv::Vec3b* o = out.ptr<cv::Vec3b>(v);
@@ -100,7 +98,7 @@ cv::Mat ColorAtDepth(const cv::Mat& depth_m, const scene::CameraIntrinsics& dept
             if (z <= 0) continue;
             // The depth stream is a pinhole (rectified): its rays need no undistortion.
             const Eigen::Vector3d ray((u - depth_camera.cx) / depth_camera.fx, (v - depth_camera.cy) / depth_camera.fy, 1);
-            const auto uv = ProjectToColor(color_camera, distorted, rotation * (z * ray) + translation);
+            const auto uv = colour.Project(rotation * (z * ray) + translation);
             if (!uv || !color_camera.InImage(*uv)) continue;
             const int x = std::clamp(static_cast<int>(std::lround(uv->x())), 0, color_camera.width - 1);
             const int y = std::clamp(static_cast<int>(std::lround(uv->y())), 0, color_camera.height - 1);

@@ -121,17 +121,12 @@ cv::Mat SampleBilinearBgr(const cv::Mat& in, const cv::Mat& map) {
 
 }  // namespace
 
-bool HasDistortion(const scene::CameraIntrinsics& camera) {
-    return camera.distortion != scene::DistortionModel::kNone &&
-           std::any_of(camera.coeffs.begin(), camera.coeffs.end(), [](double c) { return c != 0; });
-}
-
 scene::CameraIntrinsics CoveringPinhole(const scene::CameraIntrinsics& distorted, int oversample) {
     BERRYSYNTH_CHECK(oversample >= 1);
     scene::CameraIntrinsics k = distorted;
     k.distortion = scene::DistortionModel::kNone;
     k.coeffs = {0, 0, 0, 0, 0};
-    if (!HasDistortion(distorted)) return k;
+    if (!distorted.HasDistortion()) return k;
     k.name = distorted.name + "_covering_pinhole";
     k.fx = oversample * distorted.fx;
     k.fy = oversample * distorted.fy;
@@ -156,7 +151,7 @@ DistortionResampler::DistortionResampler(const scene::CameraIntrinsics& distorte
     BERRYSYNTH_CHECK(distorted.width > 0 && distorted.height > 0);
     map_.create(distorted.height, distorted.width, CV_32FC2);
     nearest_.create(distorted.height, distorted.width, CV_32S);
-    const bool identity = !HasDistortion(distorted);
+    const bool identity = !distorted.HasDistortion();
     Eigen::Vector2d row_start = Eigen::Vector2d::Zero();
     for (int v = 0; v < distorted.height; ++v) {
         cv::Point2f* m = map_.ptr<cv::Point2f>(v);
@@ -182,7 +177,7 @@ RenderedFrame DistortionResampler::Apply(const RenderedFrame& in) const {
     BERRYSYNTH_CHECK(in.instance_ids.rows == pinhole_.height &&
                      in.instance_ids.cols == pinhole_.width);
     RenderedFrame out;
-    if (!HasDistortion(distorted_) && SameCamera(pinhole_, distorted_)) {
+    if (!distorted_.HasDistortion() && SameCamera(pinhole_, distorted_)) {
         out.color_bgr = in.color_bgr.clone();
         out.depth_m = in.depth_m.clone();
         out.instance_ids = in.instance_ids.clone();

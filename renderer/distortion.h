@@ -32,9 +32,6 @@ namespace berrysynth::renderer {
 
 class RayCaster;
 
-// True when the camera's model changes any pixel (a model with all-zero coefficients does not).
-bool HasDistortion(const scene::CameraIntrinsics& camera);
-
 // A zero-distortion camera on the same optical axis whose pixel centres cover every ray of
 // `distorted`'s image with a pixel to spare on each side (so that bilinear sampling never leaves
 // it), at `oversample` times the focal lengths. Nearest lookup misplaces a label by up to half a

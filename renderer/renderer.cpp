@@ -113,7 +113,7 @@ Renderer::~Renderer() = default;
 
 RenderedFrame Renderer::Render(const scene::FrameDescription& frame, RenderedFrame reuse) {
     BERRYSYNTH_CHECK(frame.camera.width > 0 && frame.camera.height > 0);
-    RenderedFrame out = HasDistortion(frame.camera) ? RenderThroughLens(frame) : RenderPinhole(frame, std::move(reuse));
+    RenderedFrame out = frame.camera.HasDistortion() ? RenderThroughLens(frame) : RenderPinhole(frame, std::move(reuse));
     // Defocus is the optics': before the stereo model replaces the ideal depth it needs, and
     // before the sensor's vignetting and noise.
     if (frame.color_sensor && frame.color_sensor->aperture_m > 0) {
@@ -246,7 +246,7 @@ void Renderer::CastBeside(const scene::FrameDescription& frame, cv::Mat& instanc
 
 cv::Mat Renderer::MeasureStereoDepth(const scene::FrameDescription& frame, RenderedFrame& out) {
     const scene::FrameDescription::StereoDepth& s = *frame.stereo_depth;
-    BERRYSYNTH_CHECK(!HasDistortion(s.stream));  // rectified, as every D4xx depth stream
+    BERRYSYNTH_CHECK(!s.stream.HasDistortion());  // rectified, as every D4xx depth stream
     const Eigen::Isometry3d color_from_depth = s.camera.ColorFromDepth();
     scene::FrameDescription depth_frame = frame;
     depth_frame.camera = s.stream;

@@ -57,11 +57,6 @@ Eigen::Vector2d Undistort(const CameraIntrinsics& k, const Eigen::Vector2d& xy_d
     return p;
 }
 
-std::optional<Eigen::Vector2d> CameraIntrinsics::Project(const Eigen::Vector3d& p_cam) const {
-    if (p_cam.z() <= 0) return std::nullopt;
-    return PinholeProject(Distort(*this, p_cam.head<2>() / p_cam.z()));
-}
-
 Eigen::Vector3d CameraIntrinsics::Unproject(const Eigen::Vector2d& uv) const {
     const Eigen::Vector2d xy = Undistort(*this, {(uv.x() - cx) / fx, (uv.y() - cy) / fy});
     return {xy.x(), xy.y(), 1.0};

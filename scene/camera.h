@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -37,7 +38,12 @@ struct CameraIntrinsics {
     DistortionModel distortion = DistortionModel::kNone;
     std::array<double, 5> coeffs{};  // k1, k2, p1, p2, k3
 
-    // Projects a camera-frame point with the distortion applied; nullopt when z <= 0.
+    // True when the model changes any pixel (a model with all-zero coefficients does not).
+    bool HasDistortion() const {
+        return distortion != DistortionModel::kNone && std::any_of(coeffs.begin(), coeffs.end(), [](double c) { return c != 0; });
+    }
+    // Projects a camera-frame point with the distortion applied; nullopt when z <= 0. Inline:
+    // the depth alignment projects four corners of every depth pixel.
     std::optional<Eigen::Vector2d> Project(const Eigen::Vector3d& p_cam) const;
     // The ray direction (z = 1) through pixel (u, v), undoing the distortion.
     Eigen::Vector3d Unproject(const Eigen::Vector2d& uv) const;
@@ -55,5 +61,11 @@ struct CameraIntrinsics {
 // rs2_project_point_to_pixel applies it, and its iterative inverse.
 Eigen::Vector2d Distort(const CameraIntrinsics& k, const Eigen::Vector2d& xy);
 Eigen::Vector2d Undistort(const CameraIntrinsics& k, const Eigen::Vector2d& xy_distorted);
+
+inline std::optional<Eigen::Vector2d> CameraIntrinsics::Project(const Eigen::Vector3d& p_cam) const {
+    if (p_cam.z() <= 0) return std::nullopt;
+    const Eigen::Vector2d xy = p_cam.head<2>() / p_cam.z();
+    return PinholeProject(HasDistortion() ? Distort(*this, xy) : xy);
+}
 
 }  // namespace berrysynth::scene

@@ -173,7 +173,7 @@ TEST(DistortionTest, ZeroCoefficientsChangeNothing) {
     Renderer renderer(2);
     scene::CameraIntrinsics camera =
         *scene::FindRealSenseIntrinsics("d435", scene::RealSenseStream::kColor, 640, 480);
-    EXPECT_FALSE(HasDistortion(camera));
+    EXPECT_FALSE(camera.HasDistortion());
     const scene::CameraIntrinsics covering = CoveringPinhole(camera);
     EXPECT_EQ(covering.width, camera.width);
     EXPECT_EQ(covering.height, camera.height);
