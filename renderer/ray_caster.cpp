@@ -314,9 +314,9 @@ RayCaster::RayCaster(int threads) : impl_(std::make_unique<Impl>()) {
     // after every top-level commit and so took CPU from the raster and the writer threads;
     // one-off asset BVHs and a top level of a few dozen instances do not need them. Rays are
     // traced on our own `threads` (ParallelRows). The kernels are AVX2's at most: Embree's AVX-512
-    // ones round some hits differently (ray-cast depth a millimetre step apart in 8 of the
-    // golden's depth PNGs on an AVX-512 machine), and a seed must give the same dataset on every
-    // machine (docs/performance.md: about 10 % slower ray casts where AVX-512 exists).
+    // ones round some hits differently (1 to 3 pixels of a 640x480 frame one depth unit, 1 mm,
+    // apart: 8 of the golden's depth PNGs on an AVX-512 machine), and a seed must give the same
+    // dataset on every machine (docs/performance.md: about 9 % fewer frames/s where AVX-512 exists).
     impl_->device = rtcNewDevice("threads=1,max_isa=avx2");
     if (impl_->device == nullptr) ThrowIo("Embree could not create a device");
     impl_->device_owner.reset(impl_->device);

@@ -37,6 +37,10 @@ cv::Mat Disparity(const cv::Mat& depth_m, double fb) {
     return d;
 }
 
+// The right image's column whose centre is nearest to x (both the forward map and the test use it,
+// so that a pixel always finds its own landing column).
+int NearestColumn(double x) { return static_cast<int>(std::floor(x + 0.5)); }
+
 // The right imager's disparity, mapped forward from the left's (0 = nothing seen): on a rectified
 // pair the left pixel x of disparity d is seen at x - d in the right image, on the same row. Each
 // left pixel lands on the right column nearest to x - d; two neighbours on one surface (disparity
@@ -54,7 +58,7 @@ cv::Mat RightDisparity(const cv::Mat& disparity) {
         for (int x = 0; x < cols; ++x) {
             if (!(d[x] > 0)) continue;
             const double c0 = x - d[x];
-            keep(static_cast<int>(std::floor(c0 + 0.5)), d[x]);
+            keep(NearestColumn(c0), d[x]);
             if (x + 1 == cols || !(d[x + 1] > 0) || std::abs(d[x + 1] - d[x]) >= 1) continue;
             const double c1 = x + 1 - d[x + 1];
             const int first = std::max(0, static_cast<int>(std::ceil(std::min(c0, c1))));
@@ -136,8 +140,7 @@ StereoDepthResult ApplyStereoDepthModel(const StereoDepthInput& in, const Stereo
                 continue;
             }
             if (p.occlusion && x_right >= -0.5) {
-                const int xr = std::min(cols - 1, static_cast<int>(std::floor(x_right + 0.5)));
-                if (right_disparity.at<float>(y, xr) - d > p.lr_tolerance_px) {
+                if (right_disparity.at<float>(y, NearestColumn(x_right)) - d > p.lr_tolerance_px) {
                     invalid(DepthInvalid::kOccluded);
                     continue;
                 }
