@@ -8,7 +8,6 @@
 #include <cstring>
 #include <numbers>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include "renderer/asset_cache.h"
@@ -89,11 +88,7 @@ namespace {
     X(PFNGLBINDTEXTUREUNITPROC, BindTextureUnit)                                                \
     X(PFNGLSCISSORPROC, Scissor)                                                                \
     X(PFNGLFRONTFACEPROC, FrontFace)                                                            \
-    X(PFNGLUNIFORM1IVPROC, Uniform1iv)                                                          \
-    X(PFNGLUNIFORM2FVPROC, Uniform2fv)                                                          \
-    X(PFNGLTEXTURESTORAGE2DMULTISAMPLEPROC, TextureStorage2DMultisample)                        \
-    X(PFNGLNAMEDRENDERBUFFERSTORAGEMULTISAMPLEPROC, NamedRenderbufferStorageMultisample)        \
-    X(PFNGLGETMULTISAMPLEFVPROC, GetMultisamplefv)
+    X(PFNGLUNIFORM1IVPROC, Uniform1iv)
 
 struct Gl {
 #define BERRYSYNTH_GL_MEMBER(type, name) type name = nullptr;
@@ -238,23 +233,11 @@ void main() { gl_Position = vec4(gl_VertexID == 1 ? 3.0 : -1.0, gl_VertexID == 2
 // shadow rays say (RayCaster::Begin); translucent surfaces, where the ray cast's translucency
 // mask says, as Translucent() below. Lighting in linear RGB times the sensor's gain, output
 // encoded to sRGB. Pixels where nothing was drawn (z = 0) are left to the CPU (sky, backdrop).
-// With BERRYSYNTH_MULTISAMPLE (render.antialias above 1) the G-buffer holds 4 samples per texel
-// and `supersample` texels along each side of a pixel: each sample that a new surface covers is
-// shaded (a triangle's fragment fills all the samples it covers with one value, so inside a
-// triangle a pixel is shaded once), with the pixel's own shadow and occlusion masks, and the
-// output is the mean of the covered samples' light with alpha the fraction covered, for the CPU
-// to blend with the background in linear light.
 const char* kLightingFragmentShader = R"(#version 450 core
 layout(location = 0) out vec4 out_color;
 const int kMaxLights = 8;
 const float kPi = 3.14159265;
-#ifdef BERRYSYNTH_MULTISAMPLE
-uniform usampler2DMS gbuffer;  // as the geometry pass packs it
-uniform int supersample;
-uniform vec2 sample_position[4];  // within a texel, as glGetMultisamplefv reports them
-#else
-uniform usampler2D gbuffer;
-#endif
+uniform usampler2D gbuffer;  // as the geometry pass packs it
 uniform vec4 intrinsics;  // fx, fy, cx, cy
 uniform int occlusion_layer;  // lit_masks' layer of the ambient occlusion; -1: none
 uniform int translucency_layer;  // lit_masks' layer of the surfaces' translucency; -1: none
@@ -298,11 +281,11 @@ vec3 ToSrgb(vec3 c) {
 }
 // The pixel's output: sRGB for the 8-bit target, or, in the variant with BERRYSYNTH_LINEAR, the
 // linear light unclipped into the float target, for the colour sensor (ApplyColorSensor).
-vec4 Output(vec3 c, float coverage) {
+vec4 Output(vec3 c) {
 #ifdef BERRYSYNTH_LINEAR
-    return vec4(c, coverage);
+    return vec4(c, 1.0);
 #else
-    return vec4(ToSrgb(c), coverage);
+    return vec4(ToSrgb(c), 1.0);
 #endif
 }
 // The camera ray through `at`, in pixel coordinates (pixel (u, v)'s centre is at (u, v); it is
@@ -401,46 +384,16 @@ vec3 Shade(uvec4 g, vec2 at, ivec2 px) {
 }
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
-#ifdef BERRYSYNTH_MULTISAMPLE
-    vec3 sum = vec3(0.0);
-    int covered = 0;
-    uvec4 last = uvec4(0u);  // the last sample shaded (z = 0: none yet)
-    vec3 last_light = vec3(0.0);
-    for (int ty = 0; ty < supersample; ++ty) {
-        for (int tx = 0; tx < supersample; ++tx) {
-            ivec2 texel = px * supersample + ivec2(tx, ty);
-            for (int s = 0; s < 4; ++s) {
-                uvec4 g = texelFetch(gbuffer, texel, s);
-                vec2 at = (vec2(texel) + sample_position[s]) / float(supersample) - 0.5;
-                if (uintBitsToFloat(g.x) <= 0.0) {
-#ifdef BERRYSYNTH_ENVIRONMENT
-                    sum += EnvironmentRadiance(Ray(at)) * gain_rgb;
-                    ++covered;
-#endif
-                    continue;
-                }
-                if (g != last) {
-                    last = g;
-                    last_light = Shade(g, at, px);
-                }
-                sum += last_light;
-                ++covered;
-            }
-        }
-    }
-    out_color = covered == 0 ? vec4(0.0) : Output(sum / float(covered), float(covered) / float(4 * supersample * supersample));
-#else
     uvec4 g = texelFetch(gbuffer, px, 0);
     if (uintBitsToFloat(g.x) <= 0.0) {
 #ifdef BERRYSYNTH_ENVIRONMENT
-        out_color = Output(EnvironmentRadiance(Ray(vec2(px))) * gain_rgb, 1.0);
+        out_color = Output(EnvironmentRadiance(Ray(vec2(px))) * gain_rgb);
 #else
         out_color = vec4(0.0);
 #endif
         return;
     }
-    out_color = Output(Shade(g, vec2(px), px), 1.0);
-#endif
+    out_color = Output(Shade(g, vec2(px), px));
 }
 )";
 
@@ -461,38 +414,19 @@ struct GpuMesh {
 constexpr float kNearM = 0.005f;
 constexpr float kFarM = 200.0f;
 
-// The shaded colour `front` over `back` where it covers `alpha` of the pixel, in linear light:
-// 8-bit sRGB, or linear float.
-cv::Vec3b Over(const cv::Vec3b& front, const cv::Vec3b& back, uint8_t alpha) {
-    const float a = alpha / 255.0f;
-    cv::Vec3b out;
-    for (int c = 0; c < 3; ++c) {
-        const float linear = a * scene::SrgbToLinear(front[c] / 255.0f) + (1 - a) * scene::SrgbToLinear(back[c] / 255.0f);
-        out[c] = static_cast<uint8_t>(std::lround(255 * scene::LinearToSrgb(linear)));
-    }
-    return out;
-}
-cv::Vec3f Over(const cv::Vec3f& front, const cv::Vec3f& back, float alpha) { return alpha * front + (1 - alpha) * back; }
-
-// The read-back RGBA (of T: uint8_t or float; alpha the fraction of the pixel drawn, the
-// environment counting as drawn) to BGR, over the backdrop picture through `table` (per BGR
-// channel and 8-bit value) or `sky`.
+// The read-back RGBA (of T: uint8_t or float; alpha 0 where nothing was drawn, the environment
+// counting as drawn) to BGR, the backdrop picture through `table` (per BGR channel and 8-bit
+// value) or `sky` where alpha is 0.
 template <typename T>
 void ComposeBackground(const cv::Mat& rgba, const cv::Mat* picture, const std::array<std::array<T, 256>, 3>& table,
                        const cv::Vec<T, 3>& sky, cv::Mat& color_bgr) {
-    constexpr T kOpaque = std::is_same_v<T, uint8_t> ? 255 : 1;
     for (int y = 0; y < rgba.rows; ++y) {
         const cv::Vec<T, 4>* in = rgba.ptr<cv::Vec<T, 4>>(y);
         const cv::Vec3b* back = picture ? picture->ptr<cv::Vec3b>(y) : nullptr;
         cv::Vec<T, 3>* out = color_bgr.ptr<cv::Vec<T, 3>>(y);
         for (int x = 0; x < rgba.cols; ++x) {
-            const cv::Vec<T, 3> front(in[x][2], in[x][1], in[x][0]);
-            if (in[x][3] >= kOpaque) {
-                out[x] = front;
-                continue;
-            }
-            const cv::Vec<T, 3> behind = back ? cv::Vec<T, 3>(table[0][back[x][0]], table[1][back[x][1]], table[2][back[x][2]]) : sky;
-            out[x] = in[x][3] <= 0 ? behind : Over(front, behind, in[x][3]);
+            if (in[x][3] > 0) out[x] = cv::Vec<T, 3>(in[x][2], in[x][1], in[x][0]);
+            else out[x] = back ? cv::Vec<T, 3>(table[0][back[x][0]], table[1][back[x][1]], table[2][back[x][2]]) : sky;
         }
     }
 }
@@ -503,12 +437,11 @@ struct Rasterizer::Impl {
     GlContext& context;
     Gl gl;
     GLuint geometry_program[kVariants] = {};
-    // [environment][linear][multisample]: plain and BERRYSYNTH_ENVIRONMENT, so that frames
-    // without a panorama do not carry its lookups behind a uniform branch (whether llvmpipe skips
-    // such a branch was not measured); each writing sRGB or, with BERRYSYNTH_LINEAR, linear light;
-    // each reading one G-buffer sample per pixel or, with BERRYSYNTH_MULTISAMPLE, several.
-    // Linked when a frame first needs them (LightingProgram).
-    GLuint lighting_program[2][2][2] = {};
+    // [environment][linear]: plain and BERRYSYNTH_ENVIRONMENT, so that frames without a panorama
+    // do not carry its lookups behind a uniform branch (whether llvmpipe skips such a branch was
+    // not measured); each writing sRGB or, with BERRYSYNTH_LINEAR, linear light. Linked when a
+    // frame first needs them (LightingProgram).
+    GLuint lighting_program[2][2] = {};
     GLuint empty_vao = 0;  // the lighting pass's triangle has no vertex data
     // The geometry pass draws into the G-buffer texture (kGeometryFragmentShader) and a depth
     // buffer; the lighting pass reads it and draws the colour.
@@ -520,8 +453,6 @@ struct Rasterizer::Impl {
     GLuint lit_masks = 0;  // GL_TEXTURE_2D_ARRAY, R8, a layer per shadowed light and the occlusion
     int lit_layers = 0;
     int width = 0, height = 0;  // the frame's pixels
-    int antialias = 1;          // render.antialias: the G-buffer's size and samples follow from it
-    std::array<float, 8> sample_position{};  // of the G-buffer's 4 samples, with antialias > 1
     AssetCache<GpuMesh> meshes;  // by asset id
     // The last environment panorama uploaded: a run shows one.
     std::shared_ptr<const scene::Panorama> environment_panorama;
@@ -579,12 +510,11 @@ struct Rasterizer::Impl {
         return p;
     }
 
-    GLuint LightingProgram(bool environment, bool linear, bool multisample) {
-        GLuint& program = lighting_program[environment][linear][multisample];
+    GLuint LightingProgram(bool environment, bool linear) {
+        GLuint& program = lighting_program[environment][linear];
         if (program == 0) {
             const std::string defines = std::string(environment ? "#define BERRYSYNTH_ENVIRONMENT\n" : "") +
-                                        (linear ? "#define BERRYSYNTH_LINEAR\n" : "") +
-                                        (multisample ? "#define BERRYSYNTH_MULTISAMPLE\n" : "");
+                                        (linear ? "#define BERRYSYNTH_LINEAR\n" : "");
             program = Link(kLightingVertexShader, kLightingFragmentShader, defines.c_str());
         }
         return program;
@@ -642,31 +572,19 @@ struct Rasterizer::Impl {
         CheckGl("shadow mask setup");
     }
 
-    // Texels of the G-buffer along each side of a pixel.
-    int Supersample() const { return antialias == 4 ? 2 : 1; }
-
-    void Resize(int w, int h, int aa) {
-        if (w == width && h == height && aa == antialias) return;
+    void Resize(int w, int h) {
+        if (w == width && h == height) return;
         if (geometry_fbo) ReleaseFramebuffers();
         if (lit_masks) gl.DeleteTextures(1, &lit_masks);
         lit_masks = 0;
         lit_layers = 0;
-        antialias = aa;
-        const int gw = w * Supersample(), gh = h * Supersample();
         gl.CreateRenderbuffers(3, renderbuffers);
-        if (aa == 1) {
-            gl.CreateTextures(GL_TEXTURE_2D, 1, &gbuffer);
-            gl.TextureStorage2D(gbuffer, 1, GL_RGBA32UI, w, h);
-            // Integer textures are incomplete with the default (linear) filters.
-            gl.TextureParameteri(gbuffer, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-            gl.TextureParameteri(gbuffer, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-            gl.NamedRenderbufferStorage(renderbuffers[0], GL_DEPTH_COMPONENT32F, w, h);
-        } else {
-            // 4 samples: llvmpipe's only multisample count (GL_MAX_INTEGER_SAMPLES is 4).
-            gl.CreateTextures(GL_TEXTURE_2D_MULTISAMPLE, 1, &gbuffer);
-            gl.TextureStorage2DMultisample(gbuffer, 4, GL_RGBA32UI, gw, gh, GL_TRUE);
-            gl.NamedRenderbufferStorageMultisample(renderbuffers[0], 4, GL_DEPTH_COMPONENT32F, gw, gh);
-        }
+        gl.CreateTextures(GL_TEXTURE_2D, 1, &gbuffer);
+        gl.TextureStorage2D(gbuffer, 1, GL_RGBA32UI, w, h);
+        // Integer textures are incomplete with the default (linear) filters.
+        gl.TextureParameteri(gbuffer, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        gl.TextureParameteri(gbuffer, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        gl.NamedRenderbufferStorage(renderbuffers[0], GL_DEPTH_COMPONENT32F, w, h);
         gl.NamedRenderbufferStorage(renderbuffers[1], GL_RGBA8, w, h);
         gl.NamedRenderbufferStorage(renderbuffers[2], GL_RGBA32F, w, h);
         gl.CreateFramebuffers(1, &geometry_fbo);
@@ -684,10 +602,6 @@ struct Rasterizer::Impl {
         }
         width = w;
         height = h;
-        if (aa > 1) {
-            gl.BindFramebuffer(GL_FRAMEBUFFER, geometry_fbo);
-            for (GLuint i = 0; i < 4; ++i) gl.GetMultisamplefv(GL_SAMPLE_POSITION, i, &sample_position[2 * i]);
-        }
         CheckGl("framebuffer setup");
     }
 
@@ -785,11 +699,9 @@ Rasterizer::~Rasterizer() {
     if (impl_->lit_masks) gl.DeleteTextures(1, &impl_->lit_masks);
     if (impl_->environment_texture) gl.DeleteTextures(1, &impl_->environment_texture);
     for (const GLuint program : impl_->geometry_program) gl.DeleteProgram(program);
-    for (const auto& by_linear : impl_->lighting_program) {
-        for (const auto& programs : by_linear) {
-            for (const GLuint program : programs) {
-                if (program) gl.DeleteProgram(program);
-            }
+    for (const auto& programs : impl_->lighting_program) {
+        for (const GLuint program : programs) {
+            if (program) gl.DeleteProgram(program);
         }
     }
 }
@@ -804,8 +716,7 @@ void Rasterizer::DrawGeometry(const scene::FrameDescription& frame) {
     Gl& gl = r.gl;
     const scene::CameraIntrinsics& k = frame.camera;
     r.context.MakeCurrent();
-    BERRYSYNTH_CHECK(frame.quality.antialias == 1 || frame.quality.antialias == 2 || frame.quality.antialias == 4);
-    r.Resize(k.width, k.height, frame.quality.antialias);
+    r.Resize(k.width, k.height);
     gl.Enable(GL_DEPTH_TEST);
     gl.DepthFunc(GL_LESS);
     // The camera looks along +z of a right-handed frame (OpenCV's convention), which mirrors
@@ -817,11 +728,9 @@ void Rasterizer::DrawGeometry(const scene::FrameDescription& frame) {
 
     // Geometry pass.
     gl.BindFramebuffer(GL_FRAMEBUFFER, r.geometry_fbo);
-    gl.Viewport(0, 0, k.width * r.Supersample(), k.height * r.Supersample());
+    gl.Viewport(0, 0, k.width, k.height);
     // Pinhole projection of the OpenCV camera with the pixel centre (u, v) at window
-    // coordinates (u + 0.5, v + 0.5): rows come back top row first, so no flip is needed. The
-    // same matrix serves a supersampled G-buffer, whose window coordinates are the pixels' times
-    // Supersample().
+    // coordinates (u + 0.5, v + 0.5): rows come back top row first, so no flip is needed.
     const float w = static_cast<float>(k.width), h = static_cast<float>(k.height);
     Eigen::Matrix4f clip_from_camera = Eigen::Matrix4f::Zero();
     clip_from_camera(0, 0) = static_cast<float>(2 * k.fx / w);
@@ -897,15 +806,11 @@ void Rasterizer::Shade(const scene::FrameDescription& frame, const std::vector<c
     const GLuint colour_fbo = linear ? r.linear_fbo : r.lighting_fbo;
     gl.BindFramebuffer(GL_FRAMEBUFFER, colour_fbo);
     gl.Disable(GL_DEPTH_TEST);
-    const GLuint program = r.LightingProgram(frame.environment.has_value(), linear, r.antialias > 1);
+    const GLuint program = r.LightingProgram(frame.environment.has_value(), linear);
     gl.UseProgram(program);
     const auto loc = [&](const char* name) { return gl.GetUniformLocation(program, name); };
     gl.BindTextureUnit(1, r.gbuffer);
     gl.Uniform1i(loc("gbuffer"), 1);
-    if (r.antialias > 1) {
-        gl.Uniform1i(loc("supersample"), r.Supersample());
-        gl.Uniform2fv(loc("sample_position"), 4, r.sample_position.data());
-    }
     // Alpha 0 outside the shaded rectangle below: the background's.
     const float transparent[4] = {0, 0, 0, 0};
     gl.ClearNamedFramebufferfv(colour_fbo, GL_COLOR, 0, transparent);
@@ -985,17 +890,13 @@ void Rasterizer::Shade(const scene::FrameDescription& frame, const std::vector<c
     rgba.create(k.height, k.width, linear ? CV_32FC4 : CV_8UC4);
     gl.NamedFramebufferReadBuffer(colour_fbo, GL_COLOR_ATTACHMENT0);
     gl.ReadPixels(0, 0, k.width, k.height, GL_RGBA, linear ? GL_FLOAT : GL_UNSIGNED_BYTE, rgba.data);
-    if (r.antialias == 1) {
-        depth_m.create(k.height, k.width, CV_32F);
-        gl.BindFramebuffer(GL_FRAMEBUFFER, r.geometry_fbo);
-        gl.NamedFramebufferReadBuffer(r.geometry_fbo, GL_COLOR_ATTACHMENT0);
-        gl.ReadPixels(0, 0, k.width, k.height, GL_RED_INTEGER, GL_UNSIGNED_INT, depth_m.data);  // the float's bits
-    } else {
-        depth_m.release();  // a multisampled G-buffer has no one depth per pixel
-    }
+    depth_m.create(k.height, k.width, CV_32F);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, r.geometry_fbo);
+    gl.NamedFramebufferReadBuffer(r.geometry_fbo, GL_COLOR_ATTACHMENT0);
+    gl.ReadPixels(0, 0, k.width, k.height, GL_RED_INTEGER, GL_UNSIGNED_INT, depth_m.data);  // the float's bits
     r.CheckGl("read back");
     // Background pixels (alpha 0) get the sky colour or the backdrop picture, through the
-    // sensor's gain like the shaded pixels, and edge pixels a blend; the rest swap RGBA to BGR.
+    // sensor's gain like the shaded pixels; the rest swap RGBA to BGR.
     const cv::Mat* picture = frame.background_image ? &r.backdrop.Covering(*frame.background_image, k.width, k.height) : nullptr;
     if (linear) {
         color_bgr.create(k.height, k.width, CV_32FC3);

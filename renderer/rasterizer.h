@@ -24,10 +24,9 @@ public:
     // (RayCaster::Begin: a CV_8U image per light with `shadows`, in order, then the ambient
     // occlusion's with frame.quality.occlusion_rays), the lighting pass. Shade fills color_bgr
     // (CV_8UC3 sRGB; or CV_32FC3 linear light, unclipped, where the frame's colour sensor acts on
-    // the light: ApplyColorSensor's input) and depth_m (CV_32F, 0 where nothing was drawn; empty
-    // with frame.quality.antialias above 1, whose pixels hold several depths), reusing their
-    // storage when the size and type are unchanged. Anti-aliased pixels on a silhouette blend
-    // the surfaces and the background that their samples see, in linear light.
+    // the light: ApplyColorSensor's input) and depth_m (CV_32F, 0 where nothing was drawn),
+    // reusing their storage when the size and type are unchanged; one sample at each pixel
+    // centre (anti-aliasing follows: renderer/antialias.h).
     void DrawGeometry(const scene::FrameDescription& frame);
     void Shade(const scene::FrameDescription& frame, const std::vector<cv::Mat>& lit, cv::Mat& color_bgr, cv::Mat& depth_m);
     // Uploads the asset's mesh now rather than at the first frame that draws it.

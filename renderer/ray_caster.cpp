@@ -468,6 +468,36 @@ void RayCaster::CastRows() {
     }
 }
 
+std::vector<SubpixelHit> RayCaster::CastSubpixels(const std::vector<cv::Point>& pixels, int n) {
+    Impl& r = *impl_;
+    const scene::FrameDescription& frame = *r.job.frame;
+    const scene::CameraIntrinsics& k = frame.camera;
+    const size_t per_pixel = static_cast<size_t>(n) * n;
+    std::vector<SubpixelHit> out(pixels.size() * per_pixel);
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int valid[16];
+    for (size_t first = 0; first < out.size(); first += 16) {
+        for (int i = 0; i < 16; ++i) {
+            const size_t j = first + i;
+            valid[i] = j < out.size() ? -1 : 0;
+            const cv::Point2f s = valid[i] ? SubpixelPosition(pixels[j / per_pixel], static_cast<int>(j % per_pixel), n) : cv::Point2f(0, 0);
+            const Eigen::Vector3f d(static_cast<float>((s.x - k.cx) / k.fx), static_cast<float>((s.y - k.cy) / k.fy), 1.0f);
+            SetRay(rh.ray, i, Eigen::Vector3f::Zero(), d, std::numeric_limits<float>::infinity(), 0xFFFFFFFF);
+        }
+        std::fill_n(rh.hit.geomID, 16, RTC_INVALID_GEOMETRY_ID);
+        std::fill_n(rh.hit.instID[0], 16, RTC_INVALID_GEOMETRY_ID);
+        rtcIntersect16(valid, r.top, &context, &rh);
+        for (int i = 0; i < 16 && first + i < out.size(); ++i) {
+            if (rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) out[first + i] = {frame.instances[rh.hit.instID[0][i]].instance_id, rh.ray.tfar[i]};
+        }
+    }
+    r.Check("casting subpixel rays");
+    return out;
+}
+
 void FilterOcclusion(cv::Mat& occlusion, const cv::Mat& instance_ids, const cv::Mat& depth_m) {
     BERRYSYNTH_CHECK(occlusion.type() == CV_8U && instance_ids.type() == CV_16U && depth_m.type() == CV_32F);
     constexpr int kRadius = 2;  // 5x5

@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "renderer/antialias.h"
 #include "renderer/rendered_frame.h"
 #include "scene/frame.h"
 
@@ -44,6 +45,10 @@ public:
     void Begin(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m, std::vector<cv::Mat>* lit,
                cv::Mat* normals = nullptr, bool translucency = false);
     void CastRows();
+    // What subpixel ray k of n x n (SubpixelPosition) through each of `pixels` sees first in the
+    // last Begin() frame, n x n per pixel in order, for anti-aliasing (ResolveCoverage); on the
+    // calling thread.
+    std::vector<SubpixelHit> CastSubpixels(const std::vector<cv::Point>& pixels, int n);
     // Builds the asset's BVH now rather than at the first frame that casts it.
     void Prepare(const scene::Asset& asset);
     // The first hit of one ray from the camera centre along each unit direction (camera frame)

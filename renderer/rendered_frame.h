@@ -49,8 +49,7 @@ struct RenderedFrame {
                             // the stereo model's (on the depth stream's own grid when the
                             // frame asks for depth_alignment: depth)
     cv::Mat instance_ids;   // CV_16U, from the ray cast; 0 = nothing
-    cv::Mat raster_depth_m; // CV_32F, z from the raster pass (the RGB's own depth); 0 = nothing;
-                            // empty with render.antialias above 1
+    cv::Mat raster_depth_m; // CV_32F, z from the raster pass (the RGB's own depth); 0 = nothing
     cv::Mat ir_left, ir_right;  // CV_8U, active stereo's IR pair on the depth stream's grid
                                 // (renderer/active_stereo.h); empty for the other models
     // One per annotated instance (scene::Annotated: fruit and peduncles), in instance order; the

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "renderer/active_stereo.h"
+#include "renderer/antialias.h"
 #include "renderer/color_sensor.h"
 #include "renderer/depth_align.h"
 #include "renderer/distortion.h"
@@ -231,11 +232,22 @@ RenderedFrame Renderer::DrawAndCast(const scene::FrameDescription& frame,
                         ray_caster_->CastRows();
                     });
     if (frame.quality.occlusion_rays > 0) Timed(t.ray_cast_ms, [&] { FilterOcclusion(lit_.back(), out.instance_ids, out.depth_m); });
+    // Anti-aliasing's subpixel rays beside the lighting pass, their colours resolved after it.
+    const int antialias = frame.quality.antialias;
+    std::vector<cv::Point> edges;
+    std::vector<SubpixelHit> subpixels;
     worker_->Beside(
         [&] {
+            if (antialias > 1) {
+                Timed(t.ray_cast_ms, [&] {
+                    edges = EdgePixels(out.instance_ids, out.depth_m);
+                    subpixels = ray_caster_->CastSubpixels(edges, antialias);
+                });
+            }
             if (labels) Timed(t.silhouettes_ms, [&] { labels(out); });
         },
         [&] { Timed(t.raster_ms, [&] { rasterizer_->Shade(frame, lit_, out.color_bgr, out.raster_depth_m); }); });
+    if (antialias > 1) Timed(t.raster_ms, [&] { ResolveCoverage(out.color_bgr, out.raster_depth_m, out.instance_ids, edges, antialias, subpixels); });
     return out;
 }
 

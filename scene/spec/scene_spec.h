@@ -345,8 +345,8 @@ struct OutputSpec {
 // How the colour image is rendered (the spec's `render`); the labels, depth and instance maps are the
 // ray cast's at pixel centres whatever these are.
 struct RenderQuality {
-    // Samples along each side of a pixel: 1, 2 (2x2: 4x multisampling) or 4 (4x4: 4x
-    // multisampling at twice the resolution), averaged in linear light (renderer/rasterizer.h).
+    // Subpixel rays along each side of an edge pixel, 1 to 4 (2: 2x2), their colours averaged in
+    // linear light (renderer/antialias.h).
     int antialias = 1;
     // Ambient occlusion rays per pixel (0: none), cosine-weighted about the surface normal, each
     // reaching occlusion_radius_m (renderer/ray_caster.h).

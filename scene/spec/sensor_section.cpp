@@ -77,10 +77,6 @@ RenderQuality ReadRender(const SpecReader& r, const YAML::Node& node) {
     const SpecMap m(r, node, "render");
     RenderQuality s;
     s.antialias = static_cast<int>(m.Integer("antialias"));
-    if (s.antialias == 3) {
-        r.Fail(m.Given("antialias"),
-               "render.antialias must be 1, 2 or 4: samples along each side of a pixel (2: 2x2)");
-    }
     const YAML::Node occlusion_node = m.Given("ambient_occlusion");  // SpecMap keeps a reference
     const SpecMap occlusion(r, occlusion_node, "render.ambient_occlusion");
     s.occlusion_rays = static_cast<int>(occlusion.Integer("rays"));

@@ -140,7 +140,7 @@ constexpr Key kSpecKeys[] = {
     {"sensor.stereo", "lr_agree_threshold", kScalar, {1, 128}, "1"},
     {"sensor.stereo", "invalid_band", kBool, {}, "true"},
     {"sensor.stereo", "occlusion", kBool, {}, "true"},
-    {"render", "antialias", kInteger, {1, 4}, "1"},  // 1, 2 or 4
+    {"render", "antialias", kInteger, {1, 4}, "1"},
     {"render", "ambient_occlusion", kMap},
     {"render.ambient_occlusion", "rays", kInteger, {0, 64}, "0"},
     {"render.ambient_occlusion", "radius_m", kNumber, {0.001, 10}, "0.1"},

@@ -54,12 +54,12 @@ TEST(QualityTest, AntialiasingBlendsTheSilhouetteAndLeavesTheLabelsAsTheRayCastS
         const int v = hard.color_bgr.at<cv::Vec3b>(row, x)[1];
         EXPECT_TRUE(v == 0 || v == 255) << x << ": " << v;
     }
-    for (const int antialias : {2, 4}) {
+    for (const int antialias : {2, 3, 4}) {
         frame.quality.antialias = antialias;
         const RenderedFrame soft = renderer.Render(frame);
         EXPECT_EQ(cv::norm(soft.instance_ids != hard.instance_ids, cv::NORM_L1), 0) << antialias;
         EXPECT_EQ(cv::norm(soft.depth_m, hard.depth_m, cv::NORM_INF), 0) << antialias;
-        EXPECT_TRUE(soft.raster_depth_m.empty());
+        EXPECT_EQ(cv::norm(soft.raster_depth_m, hard.raster_depth_m, cv::NORM_INF), 0) << antialias;
         // Inside and outside the square as before; the column the edge halves is grey, about
         // half the light (in linear light: sRGB 188 is 0.5).
         EXPECT_EQ(soft.color_bgr.at<cv::Vec3b>(row, 40)[1], 0) << antialias;
@@ -74,6 +74,61 @@ TEST(QualityTest, AntialiasingBlendsTheSilhouetteAndLeavesTheLabelsAsTheRayCastS
         }
         EXPECT_EQ(partial, 1) << antialias << ": one column straddles the vertical edge";
     }
+}
+
+// The linear-light mean of each k x k block of an sRGB image: what a pixel of a camera with k
+// times fewer pixels along each side integrates.
+cv::Mat BoxDownsampleLinear(const cv::Mat& bgr, int k) {
+    cv::Mat linear(bgr.size(), CV_32FC3);
+    for (int y = 0; y < bgr.rows; ++y) {
+        for (int x = 0; x < bgr.cols; ++x) {
+            for (int c = 0; c < 3; ++c) linear.at<cv::Vec3f>(y, x)[c] = scene::SrgbToLinear(bgr.at<cv::Vec3b>(y, x)[c] / 255.0f);
+        }
+    }
+    cv::Mat small;
+    cv::resize(linear, small, cv::Size(bgr.cols / k, bgr.rows / k), 0, 0, cv::INTER_AREA);
+    return small;
+}
+
+// A lit ball in front of a tilted square on the sky, against the same frame rendered with 4x4
+// times the pixels and box-filtered in linear light (a camera's pixels integrate): on the pixels
+// where the two differ most, the silhouettes, anti-aliasing brings the image most of the way to
+// the reference.
+TEST(QualityTest, AntialiasingApproachesTheSupersampledImageAtTheEdges) {
+    Renderer renderer(2);
+    scene::FrameDescription frame = AxisFrame(81, 61, 100);
+    frame.background = {0.2f, 0.3f, 0.6f};
+    scene::Instance square = At(SquareAsset(0.12, 2, 0.9f), {0.04, 0.02, 0.8}, 2);
+    square.world_from_object.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+    frame.instances.push_back(square);
+    frame.instances.push_back(At(SphereAsset(0.06, 24, 32, 1), {-0.05, 0.0, 0.6}, 1));
+    scene::FrameDescription fine = frame;
+    constexpr int kScale = 4;
+    fine.camera.width *= kScale, fine.camera.height *= kScale;
+    fine.camera.fx *= kScale, fine.camera.fy *= kScale;
+    // Pixel (u, v)'s centre is fine pixel (4 u + 1.5, 4 v + 1.5).
+    fine.camera.cx = kScale * frame.camera.cx + 1.5, fine.camera.cy = kScale * frame.camera.cy + 1.5;
+    const cv::Mat reference = BoxDownsampleLinear(renderer.Render(fine).color_bgr, kScale);
+    const auto error = [&](int antialias) {
+        frame.quality.antialias = antialias;
+        const RenderedFrame r = renderer.Render(frame);
+        cv::Mat difference;
+        cv::absdiff(BoxDownsampleLinear(r.color_bgr, 1), reference, difference);
+        cv::Mat per_pixel;
+        cv::transform(difference, per_pixel, cv::Matx13f(1, 1, 1));
+        return per_pixel;
+    };
+    const cv::Mat one = error(1), two = error(2), four = error(4);
+    const cv::Mat edges = one > 0.05f;  // silhouette pixels: the summed channels off by 5 % of white
+    const int count = cv::countNonZero(edges);
+    ASSERT_GT(count, 100);
+    const double e1 = cv::mean(one, edges)[0], e2 = cv::mean(two, edges)[0], e4 = cv::mean(four, edges)[0];
+    std::printf("mean |image - 4x4 supersampled| on %d edge pixels, linear RGB summed: antialias 1 %.3f, 2 %.3f, 4 %.3f\n",
+                count, e1, e2, e4);
+    EXPECT_LT(e2, 0.5 * e1);
+    EXPECT_LT(e4, 0.3 * e1);
+    // Away from the edges the images agree as closely as the one-ray image does.
+    EXPECT_LT(cv::mean(four, ~edges)[0], cv::mean(one, ~edges)[0] + 0.002);
 }
 
 // A berry-sized ball 2 cm above a floor, lit by ambient light alone: with ambient occlusion the
