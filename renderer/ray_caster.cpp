@@ -498,27 +498,34 @@ std::vector<SubpixelHit> RayCaster::CastSubpixels(const std::vector<cv::Point>& 
     return out;
 }
 
-void FilterOcclusion(cv::Mat& occlusion, const cv::Mat& instance_ids, const cv::Mat& depth_m) {
-    BERRYSYNTH_CHECK(occlusion.type() == CV_8U && instance_ids.type() == CV_16U && depth_m.type() == CV_32F);
-    constexpr int kRadius = 2;  // 5x5
+void FilterOcclusion(cv::Mat& occlusion, const cv::Mat& instance_ids, const cv::Mat& depth_m, int rays) {
+    BERRYSYNTH_CHECK(occlusion.type() == CV_8U && instance_ids.type() == CV_16U && depth_m.type() == CV_32F && rays > 0);
+    // About 100 rays in the window: 5x5 pixels from 4 rays a pixel up, 7x7 from 2 or 3, 9x9 from 1.
+    const int radius = std::max(2, static_cast<int>(std::ceil(4 / std::sqrt(static_cast<double>(rays)))));
     constexpr float kDepthTolerance = 0.05f;  // relative: the same surface, not one behind it
+    std::vector<int> sum(occlusion.cols), count(occlusion.cols);
     // Horizontally, then vertically: neighbours of the same instance and depth.
     for (const auto& [dx, dy] : {std::pair(1, 0), std::pair(0, 1)}) {
         const cv::Mat source = occlusion.clone();
         for (int y = 0; y < source.rows; ++y) {
-            for (int x = 0; x < source.cols; ++x) {
-                const uint16_t id = instance_ids.at<uint16_t>(y, x);
-                const float z = depth_m.at<float>(y, x);
-                int sum = 0, count = 0;
-                for (int d = -kRadius; d <= kRadius; ++d) {
-                    const int u = x + d * dx, v = y + d * dy;
-                    if (u < 0 || v < 0 || u >= source.cols || v >= source.rows) continue;
-                    if (instance_ids.at<uint16_t>(v, u) != id || std::abs(depth_m.at<float>(v, u) - z) > kDepthTolerance * z) continue;
-                    sum += source.at<uint8_t>(v, u);
-                    ++count;
+            const uint16_t* id = instance_ids.ptr<uint16_t>(y);
+            const float* z = depth_m.ptr<float>(y);
+            std::fill(sum.begin(), sum.end(), 0);
+            std::fill(count.begin(), count.end(), 0);
+            for (int d = -radius; d <= radius; ++d) {
+                const int v = y + d * dy, shift = d * dx;
+                if (v < 0 || v >= source.rows) continue;
+                const uint16_t* other_id = instance_ids.ptr<uint16_t>(v) + shift;
+                const float* other_z = depth_m.ptr<float>(v) + shift;
+                const uint8_t* other = source.ptr<uint8_t>(v) + shift;
+                for (int x = std::max(0, -shift); x < std::min(source.cols, source.cols - shift); ++x) {
+                    if (other_id[x] != id[x] || std::abs(other_z[x] - z[x]) > kDepthTolerance * z[x]) continue;
+                    sum[x] += other[x];
+                    ++count[x];
                 }
-                occlusion.at<uint8_t>(y, x) = static_cast<uint8_t>((sum + count / 2) / count);
             }
+            uint8_t* out = occlusion.ptr<uint8_t>(y);
+            for (int x = 0; x < source.cols; ++x) out[x] = static_cast<uint8_t>((sum[x] + count[x] / 2) / count[x]);
         }
     }
 }

@@ -64,9 +64,10 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-// Averages the ambient occlusion mask (RayCaster::Begin) over 5x5 pixels, separably, counting
+// Averages the ambient occlusion mask of `rays` rays a pixel (RayCaster::Begin) over a square of
+// about 100 rays (5x5 pixels from 4 rays up, 7x7 from 2 or 3, 9x9 from 1), separably, counting
 // only neighbours that see the same instance within 5 % of the pixel's depth, so that the
-// per-pixel ray patterns blend into up to 25 times the rays while occlusion stays on its surface.
-void FilterOcclusion(cv::Mat& occlusion, const cv::Mat& instance_ids, const cv::Mat& depth_m);
+// per-pixel ray patterns blend into many times the rays while occlusion stays on its surface.
+void FilterOcclusion(cv::Mat& occlusion, const cv::Mat& instance_ids, const cv::Mat& depth_m, int rays);
 
 }  // namespace berrysynth::renderer

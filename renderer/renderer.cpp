@@ -231,7 +231,7 @@ RenderedFrame Renderer::DrawAndCast(const scene::FrameDescription& frame,
                         Timed(t.raster_ms, [&] { rasterizer_->DrawGeometry(frame); });
                         ray_caster_->CastRows();
                     });
-    if (frame.quality.occlusion_rays > 0) Timed(t.ray_cast_ms, [&] { FilterOcclusion(lit_.back(), out.instance_ids, out.depth_m); });
+    if (frame.quality.occlusion_rays > 0) Timed(t.ray_cast_ms, [&] { FilterOcclusion(lit_.back(), out.instance_ids, out.depth_m, frame.quality.occlusion_rays); });
     // Anti-aliasing's subpixel rays beside the lighting pass, their colours resolved after it.
     const int antialias = frame.quality.antialias;
     std::vector<cv::Point> edges;

@@ -133,7 +133,7 @@ TEST(QualityTest, AntialiasingApproachesTheSupersampledImageAtTheEdges) {
 
 // A berry-sized ball 2 cm above a floor, lit by ambient light alone: with ambient occlusion the
 // floor under the ball darkens and the floor far from it does not; the ball's cheap estimate
-// (4 rays and the filter) lies near 64 unfiltered rays'.
+// (4 rays, or 1, and the filter) lies near 64 unfiltered rays'.
 TEST(QualityTest, AmbientOcclusionDarkensTheCoveredFloorAndNotTheOpen) {
     Renderer renderer(2);
     scene::FrameDescription frame = AmbientOnly(AxisFrame(161, 121, 150), 0.6f);
@@ -144,6 +144,8 @@ TEST(QualityTest, AmbientOcclusionDarkensTheCoveredFloorAndNotTheOpen) {
     const RenderedFrame open = renderer.Render(frame);
     frame.quality.occlusion_rays = 4;
     const RenderedFrame cheap = renderer.Render(frame);
+    frame.quality.occlusion_rays = 1;
+    const RenderedFrame cheapest = renderer.Render(frame);
     frame.quality.occlusion_rays = 64;
     const RenderedFrame reference = renderer.Render(frame);
     const auto grey = [](const RenderedFrame& r, int x, int y) { return static_cast<int>(r.color_bgr.at<cv::Vec3b>(y, x)[1]); };
@@ -153,11 +155,22 @@ TEST(QualityTest, AmbientOcclusionDarkensTheCoveredFloorAndNotTheOpen) {
     EXPECT_LT(grey(cheap, near_x, y), grey(open, near_x, y) - 5) << "the floor beside the ball";
     EXPECT_NEAR(grey(cheap, far_x, y), grey(open, far_x, y), 1) << "the open floor";
     EXPECT_LE(grey(reference, near_x, y), grey(open, near_x, y) - 5);
-    // The cheap estimate against the reference, over the whole image.
-    cv::Mat difference;
-    cv::absdiff(cheap.color_bgr, reference.color_bgr, difference);
-    const double mean_error = cv::mean(difference)[1];
-    EXPECT_LT(mean_error, 2.0) << "mean |4 rays filtered - 64 rays| in 8-bit sRGB";
+    // The cheap estimates against the reference, over the whole image and where it darkens.
+    const cv::Mat darkened = cv::abs(reference.color_bgr - open.color_bgr) > 0;
+    const auto error = [&](const RenderedFrame& r, const cv::Mat& where) {
+        cv::Mat difference;
+        cv::absdiff(r.color_bgr, reference.color_bgr, difference);
+        return cv::mean(difference, where.empty() ? cv::noArray() : where)[1];
+    };
+    std::vector<cv::Mat> darkened_channels;
+    cv::split(darkened, darkened_channels);
+    const cv::Mat occluded = darkened_channels[1];
+    std::printf("mean |estimate - 64 rays| in 8-bit sRGB, whole image / the %d darkened pixels: 4 rays %.2f / %.2f, 1 ray %.2f / %.2f\n",
+                cv::countNonZero(occluded), error(cheap, {}), error(cheap, occluded), error(cheapest, {}), error(cheapest, occluded));
+    EXPECT_LT(error(cheap, {}), 2.0) << "4 rays filtered";
+    EXPECT_LT(error(cheap, occluded), 1.6) << "4 rays filtered";
+    EXPECT_LT(error(cheapest, occluded), 1.8) << "1 ray filtered";
+    EXPECT_GT(error(open, occluded), 2 * error(cheapest, occluded)) << "no occlusion at all";
     const cv::Mat ball = open.instance_ids == 1;
     EXPECT_LT(cv::mean(cheap.color_bgr, ball)[1], cv::mean(open.color_bgr, ball)[1]) << "the ball's rim, 2 cm from the floor";
     EXPECT_EQ(cv::norm(cheap.instance_ids != open.instance_ids, cv::NORM_L1), 0);
