@@ -103,6 +103,11 @@ struct Job {
     std::vector<float> translucency;
     cv::Mat* translucency_mask = nullptr;
     std::atomic<int> next_band{0};  // of kBand rows
+    // BeginSubpixels' rays.
+    const std::vector<cv::Point>* subpixel_pixels = nullptr;
+    int subpixels_per_side = 0;
+    std::vector<SubpixelHit>* subpixel_hits = nullptr;
+    std::atomic<size_t> next_packet{0};  // of 16 rays
 };
 
 // Ray k of `rays` from the surface at pixel (x, y) with unit normal n: cosine-weighted about n,
@@ -468,22 +473,32 @@ void RayCaster::CastRows() {
     }
 }
 
-std::vector<SubpixelHit> RayCaster::CastSubpixels(const std::vector<cv::Point>& pixels, int n) {
+void RayCaster::BeginSubpixels(const std::vector<cv::Point>& pixels, int n, std::vector<SubpixelHit>& hits) {
+    Job& job = impl_->job;
+    hits.assign(pixels.size() * n * n, {});
+    job.subpixel_pixels = &pixels;
+    job.subpixels_per_side = n;
+    job.subpixel_hits = &hits;
+    job.next_packet = 0;
+}
+
+void RayCaster::CastSubpixels() {
     Impl& r = *impl_;
-    const scene::FrameDescription& frame = *r.job.frame;
-    const scene::CameraIntrinsics& k = frame.camera;
+    Job& job = r.job;
+    const scene::CameraIntrinsics& k = job.frame->camera;
+    const int n = job.subpixels_per_side;
     const size_t per_pixel = static_cast<size_t>(n) * n;
-    std::vector<SubpixelHit> out(pixels.size() * per_pixel);
+    std::vector<SubpixelHit>& out = *job.subpixel_hits;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[16];
-    for (size_t first = 0; first < out.size(); first += 16) {
+    for (size_t first; (first = 16 * job.next_packet.fetch_add(1)) < out.size();) {
         for (int i = 0; i < 16; ++i) {
             const size_t j = first + i;
             valid[i] = j < out.size() ? -1 : 0;
-            const cv::Point2f s = valid[i] ? SubpixelPosition(pixels[j / per_pixel], static_cast<int>(j % per_pixel), n) : cv::Point2f(0, 0);
+            const cv::Point2f s = valid[i] ? SubpixelPosition((*job.subpixel_pixels)[j / per_pixel], static_cast<int>(j % per_pixel), n) : cv::Point2f(0, 0);
             const Eigen::Vector3f d(static_cast<float>((s.x - k.cx) / k.fx), static_cast<float>((s.y - k.cy) / k.fy), 1.0f);
             SetRay(rh.ray, i, Eigen::Vector3f::Zero(), d, std::numeric_limits<float>::infinity(), 0xFFFFFFFF);
         }
@@ -491,11 +506,9 @@ std::vector<SubpixelHit> RayCaster::CastSubpixels(const std::vector<cv::Point>& 
         std::fill_n(rh.hit.instID[0], 16, RTC_INVALID_GEOMETRY_ID);
         rtcIntersect16(valid, r.top, &context, &rh);
         for (int i = 0; i < 16 && first + i < out.size(); ++i) {
-            if (rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) out[first + i] = {frame.instances[rh.hit.instID[0][i]].instance_id, rh.ray.tfar[i]};
+            if (rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) out[first + i] = {job.frame->instances[rh.hit.instID[0][i]].instance_id, rh.ray.tfar[i]};
         }
     }
-    r.Check("casting subpixel rays");
-    return out;
 }
 
 void FilterOcclusion(cv::Mat& occlusion, const cv::Mat& instance_ids, const cv::Mat& depth_m, int rays) {
@@ -503,30 +516,33 @@ void FilterOcclusion(cv::Mat& occlusion, const cv::Mat& instance_ids, const cv::
     // About 100 rays in the window: 5x5 pixels from 4 rays a pixel up, 7x7 from 2 or 3, 9x9 from 1.
     const int radius = std::max(2, static_cast<int>(std::ceil(4 / std::sqrt(static_cast<double>(rays)))));
     constexpr float kDepthTolerance = 0.05f;  // relative: the same surface, not one behind it
-    std::vector<int> sum(occlusion.cols), count(occlusion.cols);
-    // Horizontally, then vertically: neighbours of the same instance and depth.
+    // Horizontally, then vertically: neighbours of the same instance and depth; rows on OpenCV's
+    // threads.
     for (const auto& [dx, dy] : {std::pair(1, 0), std::pair(0, 1)}) {
         const cv::Mat source = occlusion.clone();
-        for (int y = 0; y < source.rows; ++y) {
-            const uint16_t* id = instance_ids.ptr<uint16_t>(y);
-            const float* z = depth_m.ptr<float>(y);
-            std::fill(sum.begin(), sum.end(), 0);
-            std::fill(count.begin(), count.end(), 0);
-            for (int d = -radius; d <= radius; ++d) {
-                const int v = y + d * dy, shift = d * dx;
-                if (v < 0 || v >= source.rows) continue;
-                const uint16_t* other_id = instance_ids.ptr<uint16_t>(v) + shift;
-                const float* other_z = depth_m.ptr<float>(v) + shift;
-                const uint8_t* other = source.ptr<uint8_t>(v) + shift;
-                for (int x = std::max(0, -shift); x < std::min(source.cols, source.cols - shift); ++x) {
-                    if (other_id[x] != id[x] || std::abs(other_z[x] - z[x]) > kDepthTolerance * z[x]) continue;
-                    sum[x] += other[x];
-                    ++count[x];
+        cv::parallel_for_(cv::Range(0, source.rows), [&, dx = dx, dy = dy](const cv::Range& rows) {
+            std::vector<int> sum(source.cols), count(source.cols);
+            for (int y = rows.start; y < rows.end; ++y) {
+                const uint16_t* id = instance_ids.ptr<uint16_t>(y);
+                const float* z = depth_m.ptr<float>(y);
+                std::fill(sum.begin(), sum.end(), 0);
+                std::fill(count.begin(), count.end(), 0);
+                for (int d = -radius; d <= radius; ++d) {
+                    const int v = y + d * dy, shift = d * dx;
+                    if (v < 0 || v >= source.rows) continue;
+                    const uint16_t* other_id = instance_ids.ptr<uint16_t>(v) + shift;
+                    const float* other_z = depth_m.ptr<float>(v) + shift;
+                    const uint8_t* other = source.ptr<uint8_t>(v) + shift;
+                    for (int x = std::max(0, -shift); x < std::min(source.cols, source.cols - shift); ++x) {
+                        if (other_id[x] != id[x] || std::abs(other_z[x] - z[x]) > kDepthTolerance * z[x]) continue;
+                        sum[x] += other[x];
+                        ++count[x];
+                    }
                 }
+                uint8_t* out = occlusion.ptr<uint8_t>(y);
+                for (int x = 0; x < source.cols; ++x) out[x] = static_cast<uint8_t>((sum[x] + count[x] / 2) / count[x]);
             }
-            uint8_t* out = occlusion.ptr<uint8_t>(y);
-            for (int x = 0; x < source.cols; ++x) out[x] = static_cast<uint8_t>((sum[x] + count[x] / 2) / count[x]);
-        }
+        });
     }
 }
 

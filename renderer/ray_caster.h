@@ -45,10 +45,13 @@ public:
     void Begin(const scene::FrameDescription& frame, cv::Mat& instance_ids, cv::Mat& depth_m, std::vector<cv::Mat>* lit,
                cv::Mat* normals = nullptr, bool translucency = false);
     void CastRows();
-    // What subpixel ray k of n x n (SubpixelPosition) through each of `pixels` sees first in the
-    // last Begin() frame, n x n per pixel in order, for anti-aliasing (ResolveCoverage); on the
-    // calling thread.
-    std::vector<SubpixelHit> CastSubpixels(const std::vector<cv::Point>& pixels, int n);
+    // Anti-aliasing's rays (ResolveCoverage), in two steps like Begin and CastRows:
+    // BeginSubpixels sizes `hits` to n x n per pixel, then any number of threads call
+    // CastSubpixels at once, each casting packets until none is left: what subpixel ray k of
+    // n x n (SubpixelPosition) through each of `pixels` sees first in the last Begin() frame.
+    // `pixels` and `hits` must outlive the calls.
+    void BeginSubpixels(const std::vector<cv::Point>& pixels, int n, std::vector<SubpixelHit>& hits);
+    void CastSubpixels();
     // Builds the asset's BVH now rather than at the first frame that casts it.
     void Prepare(const scene::Asset& asset);
     // The first hit of one ray from the camera centre along each unit direction (camera frame)

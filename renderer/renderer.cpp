@@ -232,21 +232,26 @@ RenderedFrame Renderer::DrawAndCast(const scene::FrameDescription& frame,
                         ray_caster_->CastRows();
                     });
     if (frame.quality.occlusion_rays > 0) Timed(t.ray_cast_ms, [&] { FilterOcclusion(lit_.back(), out.instance_ids, out.depth_m, frame.quality.occlusion_rays); });
-    // Anti-aliasing's subpixel rays beside the lighting pass, their colours resolved after it.
+    // Anti-aliasing's subpixel rays beside the lighting pass, this thread joining them when it has
+    // shaded; their colours resolved after both.
     const int antialias = frame.quality.antialias;
     std::vector<cv::Point> edges;
     std::vector<SubpixelHit> subpixels;
+    if (antialias > 1) {
+        Timed(t.ray_cast_ms, [&] {
+            edges = EdgePixels(out.instance_ids, out.depth_m);
+            ray_caster_->BeginSubpixels(edges, antialias, subpixels);
+        });
+    }
     worker_->Beside(
         [&] {
-            if (antialias > 1) {
-                Timed(t.ray_cast_ms, [&] {
-                    edges = EdgePixels(out.instance_ids, out.depth_m);
-                    subpixels = ray_caster_->CastSubpixels(edges, antialias);
-                });
-            }
+            if (antialias > 1) Timed(t.ray_cast_ms, [&] { ray_caster_->CastSubpixels(); });
             if (labels) Timed(t.silhouettes_ms, [&] { labels(out); });
         },
-        [&] { Timed(t.raster_ms, [&] { rasterizer_->Shade(frame, lit_, out.color_bgr, out.raster_depth_m); }); });
+        [&] {
+            Timed(t.raster_ms, [&] { rasterizer_->Shade(frame, lit_, out.color_bgr, out.raster_depth_m); });
+            if (antialias > 1) ray_caster_->CastSubpixels();
+        });
     if (antialias > 1) Timed(t.raster_ms, [&] { ResolveCoverage(out.color_bgr, out.raster_depth_m, out.instance_ids, edges, antialias, subpixels); });
     return out;
 }
