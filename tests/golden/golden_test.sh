@@ -30,6 +30,7 @@ cases=(
     scenes/bench/single.yaml:2
     scenes/bench/foliage.yaml:2
     scenes/bench/foliage_720p.yaml:1
+    scenes/bench/foliage_quality.yaml:1
     scenes/bench/foliage_d435.yaml:1
     scenes/bench/foliage_d435_active.yaml:1
 )
