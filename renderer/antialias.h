@@ -20,9 +20,9 @@ struct SubpixelHit {
 };
 
 // The pixels whose right or lower neighbour sees another instance, or a surface more than 2 %
-// nearer or farther, both pixels of each such pair, by 4x4 tiles (row by row in each). A straight edge that crosses a
-// pixel's square passes between its centre and a 4-neighbour's, so these are all the pixels
-// that an edge crosses.
+// nearer or farther, both pixels of each such pair, by 4x4 tiles (row by row in each). A
+// straight edge that crosses a pixel's square passes between its centre and a 4-neighbour's, so
+// these are all the pixels that an edge crosses.
 std::vector<cv::Point> EdgePixels(const cv::Mat& instance_ids, const cv::Mat& depth_m);
 
 // Where subpixel ray k of n x n (row by row) of pixel (x, y) passes, in pixel coordinates (pixel

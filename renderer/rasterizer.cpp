@@ -333,9 +333,9 @@ vec3 Translucent(vec3 n, vec3 v, vec3 l, vec3 e, float through, float t, vec3 al
     return lit * e * f;
 }
 // The light, times the sensor's gain, that leaves the surface packed in g (z > 0) towards the
-// camera through `at`, lit and occluded as pixel px's masks say.
-vec3 Shade(uvec4 g, vec2 at, ivec2 px) {
-    vec3 p_cam = uintBitsToFloat(g.x) * Ray(at);
+// camera through pixel px's centre, lit and occluded as its masks say.
+vec3 Shade(uvec4 g, ivec2 px) {
+    vec3 p_cam = uintBitsToFloat(g.x) * Ray(vec2(px));
     vec2 bs = unpackHalf2x16(g.z);
     vec3 albedo = vec3(unpackHalf2x16(g.y), bs.x);
     float specular = bs.y;
@@ -393,7 +393,7 @@ void main() {
 #endif
         return;
     }
-    out_color = Output(Shade(g, vec2(px), px));
+    out_color = Output(Shade(g, px));
 }
 )";
 
