@@ -28,6 +28,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(assimp REQUIRED)
 find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)  # Embree's and OpenCV's task scheduler: renderer/ray_caster.cpp's BVH builds
 # Debian ships OpenCVConfig.cmake only in the libopencv-dev metapackage (all modules); the four
 # modules berrysynth uses are found directly instead (calib3d: StereoSGBM, active stereo).
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)

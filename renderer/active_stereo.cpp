@@ -67,62 +67,64 @@ cv::Mat RefineDisparity(const cv::Mat& left8, const cv::Mat& right8, const cv::M
     const int rows = left.rows, cols = left.cols, h = block / 2;
     cv::Mat out(rows, cols, CV_32F, cv::Scalar(0));
     // A row's pixels in order, each window's sums from its left neighbour's where both are whole
-    // and share n.
-    for (int y = 0; y < rows; ++y) {
-        const short* d16 = disparity16.ptr<short>(y);
-        float* o = out.ptr<float>(y);
-        const int y0 = std::max(0, y - h), y1 = std::min(rows - 1, y + h);
-        // e = E - f/2 q with E = r(u - n) - l(u), q the sum of the two samples' steps:
-        // towards u - n - 1 and u + 1 for f >= 0 (q+), u - n + 1 and u - 1 for f < 0 (q-).
-        // The window's sums of E q+, q+ q+, E q-, q- q-, and one column's added with `sign`.
-        double sums[4] = {0, 0, 0, 0};
-        const auto add_column = [&](int u, int n, double sign) {
-            float c[4] = {0, 0, 0, 0};
-            for (int v = y0; v <= y1; ++v) {
-                const float* l = left.ptr<float>(v);
-                const float* r = right.ptr<float>(v) - n;
-                const float e = r[u] - l[u];
-                const float q_pos = (r[u] - r[u - 1]) + (l[u + 1] - l[u]), q_neg = (r[u + 1] - r[u]) + (l[u] - l[u - 1]);
-                c[0] += e * q_pos;
-                c[1] += q_pos * q_pos;
-                c[2] += e * q_neg;
-                c[3] += q_neg * q_neg;
+    // and share n; rows on OpenCV's threads.
+    cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& range) {
+        for (int y = range.start; y < range.end; ++y) {
+            const short* d16 = disparity16.ptr<short>(y);
+            float* o = out.ptr<float>(y);
+            const int y0 = std::max(0, y - h), y1 = std::min(rows - 1, y + h);
+            // e = E - f/2 q with E = r(u - n) - l(u), q the sum of the two samples' steps:
+            // towards u - n - 1 and u + 1 for f >= 0 (q+), u - n + 1 and u - 1 for f < 0 (q-).
+            // The window's sums of E q+, q+ q+, E q-, q- q-, and one column's added with `sign`.
+            double sums[4] = {0, 0, 0, 0};
+            const auto add_column = [&](int u, int n, double sign) {
+                float c[4] = {0, 0, 0, 0};
+                for (int v = y0; v <= y1; ++v) {
+                    const float* l = left.ptr<float>(v);
+                    const float* r = right.ptr<float>(v) - n;
+                    const float e = r[u] - l[u];
+                    const float q_pos = (r[u] - r[u - 1]) + (l[u + 1] - l[u]), q_neg = (r[u + 1] - r[u]) + (l[u] - l[u - 1]);
+                    c[0] += e * q_pos;
+                    c[1] += q_pos * q_pos;
+                    c[2] += e * q_neg;
+                    c[3] += q_neg * q_neg;
+                }
+                for (int k = 0; k < 4; ++k) sums[k] += sign * c[k];
+            };
+            int whole_n = -1;  // n of the left neighbour's window where it was whole, else -1
+            for (int x = 0; x < cols; ++x) {
+                const int previous_n = whole_n;
+                whole_n = -1;
+                if (d16[x] < min_disparity16) continue;
+                const float start = d16[x] / 16.0f;
+                const int n = (d16[x] + 8) >> 4;
+                // The window's columns whose samples both images hold.
+                const int x0 = std::max({x - h, n + 1, 1}), x1 = std::min(x + h, cols - 2);
+                o[x] = start;
+                if (x0 > x1) continue;
+                const bool whole = x0 == x - h && x1 == x + h;
+                if (whole && previous_n == n) {
+                    add_column(x + h, n, 1);
+                    add_column(x - h - 1, n, -1);
+                } else {
+                    std::fill(std::begin(sums), std::end(sums), 0.0);
+                    for (int u = x0; u <= x1; ++u) add_column(u, n, 1);
+                }
+                if (whole) whole_n = n;
+                const double eq_pos = sums[0], qq_pos = sums[1], eq_neg = sums[2], qq_neg = sums[3];
+                // Each side's least squares f; where both hold one, the one with the smaller SSD
+                // (the larger (E.q)^2 / q.q); where neither does, the kink at f = 0.
+                const double f_pos = qq_pos > 0 ? 2 * eq_pos / qq_pos : -1, f_neg = qq_neg > 0 ? 2 * eq_neg / qq_neg : 1;
+                double f = 0;
+                if (f_pos >= 0 && (f_neg >= 0 || eq_pos * eq_pos * qq_neg >= eq_neg * eq_neg * qq_pos)) {
+                    f = f_pos;
+                } else if (f_neg < 0) {
+                    f = f_neg;
+                }
+                if (std::abs(n + f - start) <= 1) o[x] = static_cast<float>(n + f);
             }
-            for (int k = 0; k < 4; ++k) sums[k] += sign * c[k];
-        };
-        int whole_n = -1;  // n of the left neighbour's window where it was whole, else -1
-        for (int x = 0; x < cols; ++x) {
-            const int previous_n = whole_n;
-            whole_n = -1;
-            if (d16[x] < min_disparity16) continue;
-            const float start = d16[x] / 16.0f;
-            const int n = (d16[x] + 8) >> 4;
-            // The window's columns whose samples both images hold.
-            const int x0 = std::max({x - h, n + 1, 1}), x1 = std::min(x + h, cols - 2);
-            o[x] = start;
-            if (x0 > x1) continue;
-            const bool whole = x0 == x - h && x1 == x + h;
-            if (whole && previous_n == n) {
-                add_column(x + h, n, 1);
-                add_column(x - h - 1, n, -1);
-            } else {
-                std::fill(std::begin(sums), std::end(sums), 0.0);
-                for (int u = x0; u <= x1; ++u) add_column(u, n, 1);
-            }
-            if (whole) whole_n = n;
-            const double eq_pos = sums[0], qq_pos = sums[1], eq_neg = sums[2], qq_neg = sums[3];
-            // Each side's least squares f; where both hold one, the one with the smaller SSD
-            // (the larger (E.q)^2 / q.q); where neither does, the kink at f = 0.
-            const double f_pos = qq_pos > 0 ? 2 * eq_pos / qq_pos : -1, f_neg = qq_neg > 0 ? 2 * eq_neg / qq_neg : 1;
-            double f = 0;
-            if (f_pos >= 0 && (f_neg >= 0 || eq_pos * eq_pos * qq_neg >= eq_neg * eq_neg * qq_pos)) {
-                f = f_pos;
-            } else if (f_neg < 0) {
-                f = f_neg;
-            }
-            if (std::abs(n + f - start) <= 1) o[x] = static_cast<float>(n + f);
         }
-    }
+    });
     return out;
 }
 

@@ -1,6 +1,7 @@
 #include "renderer/ray_caster.h"
 
 #include <embree3/rtcore.h>
+#include <oneapi/tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -270,6 +271,16 @@ struct RayCaster::Impl {
     AssetCache<Blas> blas{[](Blas& b) { rtcReleaseScene(b.scene); }};  // bottom level, by asset id
     RTCScene top = nullptr;
     Job job;
+    // BVH builds run on the calling thread alone: Debian's Embree builds with TBB, whose workers
+    // spin-yield after every top-level commit and so took CPU from the raster and the writer
+    // threads; one-off asset BVHs and a top level of a few dozen instances do not need them.
+    // Not the device's "threads=1": that caps all of TBB in the process (a global_control), and
+    // OpenCV's parallel_for_ (StereoSGBM, the occlusion filter, defocus) ran on one thread.
+    tbb::task_arena build_arena{1};
+
+    void Commit(RTCScene s) {
+        build_arena.execute([&] { rtcCommitScene(s); });
+    }
 
     void Check(const char* what) {
         if (!last_error.empty()) {
@@ -307,7 +318,7 @@ struct RayCaster::Impl {
         rtcCommitGeometry(g);
         rtcAttachGeometry(s, g);
         rtcReleaseGeometry(g);
-        rtcCommitScene(s);
+        Commit(s);
         Check("building the BVH of a mesh");
         return b;
     }
@@ -315,14 +326,12 @@ struct RayCaster::Impl {
 
 RayCaster::RayCaster(int threads) : impl_(std::make_unique<Impl>()) {
     impl_->threads = std::max(1, threads);
-    // BVH builds run on one thread: Debian's Embree builds with TBB, whose workers spin-yield
-    // after every top-level commit and so took CPU from the raster and the writer threads;
-    // one-off asset BVHs and a top level of a few dozen instances do not need them. Rays are
-    // traced on our own `threads` (ParallelRows). The kernels are AVX2's at most: Embree's AVX-512
-    // ones round some hits differently (1 to 3 pixels of a 640x480 frame one depth unit, 1 mm,
+    // BVH builds run on one thread (Impl::Commit); rays are traced on our own `threads`
+    // (ParallelRows). The kernels are AVX2's at most: Embree's AVX-512 ones round some hits
+    // differently (1 to 3 pixels of a 640x480 frame one depth unit, 1 mm,
     // apart: 8 of the golden's depth PNGs on an AVX-512 machine), and a seed must give the same
     // dataset on every machine (docs/performance.md: about 9 % fewer frames/s where AVX-512 exists).
-    impl_->device = rtcNewDevice("threads=1,max_isa=avx2");
+    impl_->device = rtcNewDevice("max_isa=avx2");
     if (impl_->device == nullptr) ThrowIo("Embree could not create a device");
     impl_->device_owner.reset(impl_->device);
     rtcSetDeviceErrorFunction(impl_->device, OnEmbreeError, &impl_->last_error);
@@ -353,7 +362,7 @@ void RayCaster::Begin(const scene::FrameDescription& frame, cv::Mat& instance_id
         rtcAttachGeometryByID(r.top, g, static_cast<unsigned>(i));
         rtcReleaseGeometry(g);
     }
-    rtcCommitScene(r.top);
+    r.Commit(r.top);
     r.Check("building the scene's top-level BVH");
 
     const scene::CameraIntrinsics& k = frame.camera;
