@@ -188,6 +188,29 @@ double IrReflectance(const scene::Instance& inst) {
     return std::clamp(Luminance(albedo.cwiseProduct(inst.material.tint)), 0.0, 1.0);
 }
 
+// Standard normals from `rng`, both halves of each Box-Muller pair in turn: half the logs and
+// roots of Rng::Normal, which draws a pair for each.
+class PairedNormals {
+public:
+    explicit PairedNormals(scene::Rng& rng) : rng_(rng) {}
+    double Next() {
+        if (has_spare_) {
+            has_spare_ = false;
+            return spare_;
+        }
+        const double r = std::sqrt(-2.0 * std::log(1.0 - rng_.Uniform()));  // 1 - u in (0, 1]: log is finite
+        const double angle = 2.0 * std::numbers::pi * rng_.Uniform();
+        spare_ = r * std::sin(angle);
+        has_spare_ = true;
+        return r * std::cos(angle);
+    }
+
+private:
+    scene::Rng& rng_;
+    double spare_ = 0;
+    bool has_spare_ = false;
+};
+
 cv::Mat ShadeIr(const IrSurface& s, const scene::FrameDescription& frame, const Emitter& emitter,
                 const DotPattern& pattern, const std::vector<double>& reflectance, double speckle_contrast,
                 uint64_t seed, int imager) {
@@ -236,6 +259,7 @@ cv::Mat ShadeIr(const IrSurface& s, const scene::FrameDescription& frame, const 
     const cv::Mat& emitter_lit = s.lit[0];
     for (int y = 0; y < k.height; ++y) {
         scene::Rng rng(scene::SplitMix64(speckle_base ^ (static_cast<uint64_t>(imager) << 32 | static_cast<uint64_t>(y))));
+        PairedNormals normal(rng);
         const float* z_row = s.depth_m.ptr<float>(y);
         const uint16_t* id_row = s.instance_ids.ptr<uint16_t>(y);
         const cv::Vec3f* n_row = s.normals.ptr<cv::Vec3f>(y);
@@ -245,10 +269,10 @@ cv::Mat ShadeIr(const IrSurface& s, const scene::FrameDescription& frame, const 
             // a dot differ, which is what limits a real matcher's subpixel precision. Without it
             // this one is 2.5 times more precise than Intel's Z^2 0.08 / (f B) on a textureless
             // wall; speckle_contrast 0.2 (chosen among 0, 0.2, 0.4, 0.6 on that test) brings the
-            // RMS to 0.91-1.05 of it at 0.3-2 m. Gaussian rather than the gamma statistics of
+            // RMS to 0.94-1.12 of it at 0.3-2 m (0.91-1.05 with Rng::Normal's draws). Gaussian rather than the gamma statistics of
             // partially developed speckle, and grain per pixel: our simplifications. Drawn for
             // every pixel, so that the streams stay aligned whatever the scene.
-            const float grain = static_cast<float>(std::max(0.0, 1 + speckle_contrast * rng.Normal()));
+            const float grain = static_cast<float>(std::max(0.0, 1 + speckle_contrast * normal.Next()));
             const float z = z_row[x];
             if (!(z > 0)) continue;
             const Surface& m = by_id.at(id_row[x]);
@@ -266,7 +290,8 @@ cv::Mat ShadeIr(const IrSurface& s, const scene::FrameDescription& frame, const 
                 const float dd = ndh * ndh * (m.a2 - 1) + 1;
                 const float ggx = m.a2 / (static_cast<float>(kPi) * dd * dd);
                 const float vis = 1 / ((ndl * (1 - m.k) + m.k) * (ndv * (1 - m.k) + m.k) * 4);
-                const float fresnel = m.f0 + (1 - m.f0) * std::pow(1 - std::max(h.dot(v), 0.0f), 5.0f);
+                const float t = 1 - std::max(h.dot(v), 0.0f), t2 = t * t;
+                const float fresnel = m.f0 + (1 - m.f0) * t2 * t2 * t;
                 return e * ndl * (m.rho * (1 - m.f0) + static_cast<float>(kPi) * ggx * vis * fresnel);
             };
             for (const Light& l : lights) {
@@ -319,11 +344,12 @@ cv::Mat ExposeIr(const cv::Mat& radiance, double gain, const scene::StereoModel&
     cv::Mat image(radiance.size(), CV_8U);
     for (int y = 0; y < radiance.rows; ++y) {
         scene::Rng rng(scene::SplitMix64(base ^ (static_cast<uint64_t>(imager) << 32 | static_cast<uint64_t>(y))));
+        PairedNormals normal(rng);
         const float* r = radiance.ptr<float>(y);
         uint8_t* o = image.ptr<uint8_t>(y);
         for (int x = 0; x < radiance.cols; ++x) {
             double dn = std::min(255.0, gain * r[x]);  // the pixel's well is full at 255
-            const double noise = rng.Normal();  // drawn for every pixel: streams stay aligned
+            const double noise = normal.Next();  // drawn for every pixel: streams stay aligned
             if (full_well > 0) dn += std::sqrt(dn / 255 * full_well + read2) * noise * 255 / full_well;
             o[x] = static_cast<uint8_t>(std::clamp(std::lround(dn), 0L, 255L));
         }
