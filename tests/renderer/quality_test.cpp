@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
+#include <string>
+#include <utility>
 
 #include "renderer/renderer.h"
 #include "scene/color.h"
@@ -54,25 +56,31 @@ TEST(QualityTest, AntialiasingBlendsTheSilhouetteAndLeavesTheLabelsAsTheRayCastS
         const int v = hard.color_bgr.at<cv::Vec3b>(row, x)[1];
         EXPECT_TRUE(v == 0 || v == 255) << x << ": " << v;
     }
-    for (const int antialias : {2, 3, 4}) {
+    // The shaded colour in 8-bit sRGB, and in linear float where a colour sensor acts on the
+    // light (a vignetting too small to change a value).
+    scene::ColorSensor linear_sensor;
+    linear_sensor.vignetting = 1e-6f;
+    for (const auto& [antialias, linear] : {std::pair(2, false), std::pair(3, false), std::pair(4, false), std::pair(2, true)}) {
         frame.quality.antialias = antialias;
+        if (linear) frame.color_sensor = linear_sensor;
+        const std::string what = std::to_string(antialias) + (linear ? ", linear" : "");
         const RenderedFrame soft = renderer.Render(frame);
-        EXPECT_EQ(cv::norm(soft.instance_ids != hard.instance_ids, cv::NORM_L1), 0) << antialias;
-        EXPECT_EQ(cv::norm(soft.depth_m, hard.depth_m, cv::NORM_INF), 0) << antialias;
-        EXPECT_EQ(cv::norm(soft.raster_depth_m, hard.raster_depth_m, cv::NORM_INF), 0) << antialias;
+        EXPECT_EQ(cv::norm(soft.instance_ids != hard.instance_ids, cv::NORM_L1), 0) << what;
+        EXPECT_EQ(cv::norm(soft.depth_m, hard.depth_m, cv::NORM_INF), 0) << what;
+        EXPECT_EQ(cv::norm(soft.raster_depth_m, hard.raster_depth_m, cv::NORM_INF), 0) << what;
         // Inside and outside the square as before; the column the edge halves is grey, about
         // half the light (in linear light: sRGB 188 is 0.5).
-        EXPECT_EQ(soft.color_bgr.at<cv::Vec3b>(row, 40)[1], 0) << antialias;
-        EXPECT_EQ(soft.color_bgr.at<cv::Vec3b>(row, 60)[1], 255) << antialias;
+        EXPECT_EQ(soft.color_bgr.at<cv::Vec3b>(row, 40)[1], 0) << what;
+        EXPECT_EQ(soft.color_bgr.at<cv::Vec3b>(row, 60)[1], 255) << what;
         const int edge = soft.color_bgr.at<cv::Vec3b>(row, 46)[1];
         const double covered = scene::SrgbToLinear(static_cast<float>(edge) / 255.0f);
-        EXPECT_NEAR(covered, 0.5, 0.26) << antialias << ": edge pixel " << edge;
+        EXPECT_NEAR(covered, 0.5, 0.26) << what << ": edge pixel " << edge;
         int partial = 0;
         for (int x = 0; x < 81; ++x) {
             const int v = soft.color_bgr.at<cv::Vec3b>(row, x)[1];
             partial += v > 0 && v < 255;
         }
-        EXPECT_EQ(partial, 1) << antialias << ": one column straddles the vertical edge";
+        EXPECT_EQ(partial, 1) << what << ": one column straddles the vertical edge";
     }
 }
 
