@@ -188,8 +188,7 @@ double IrReflectance(const scene::Instance& inst) {
     return std::clamp(Luminance(albedo.cwiseProduct(inst.material.tint)), 0.0, 1.0);
 }
 
-// Standard normals from `rng`, both halves of each Box-Muller pair in turn: half the logs and
-// roots of Rng::Normal, which draws a pair for each.
+// Standard normals from `rng` in turn, two from each Rng::NormalPair.
 class PairedNormals {
 public:
     explicit PairedNormals(scene::Rng& rng) : rng_(rng) {}
@@ -198,11 +197,10 @@ public:
             has_spare_ = false;
             return spare_;
         }
-        const double r = std::sqrt(-2.0 * std::log(1.0 - rng_.Uniform()));  // 1 - u in (0, 1]: log is finite
-        const double angle = 2.0 * std::numbers::pi * rng_.Uniform();
-        spare_ = r * std::sin(angle);
+        const auto [first, second] = rng_.NormalPair();
+        spare_ = second;
         has_spare_ = true;
-        return r * std::cos(angle);
+        return first;
     }
 
 private:

@@ -23,16 +23,11 @@ bool Steps(uint16_t id_a, float z_a, uint16_t id_b, float z_b) {
 // Colour in linear light and back, for CV_8UC3 sRGB and CV_32FC3 linear pixels.
 struct Srgb8 {
     using Pixel = cv::Vec3b;
-    std::array<float, 256> linear;
-    Srgb8() {
-        for (int v = 0; v < 256; ++v) linear[v] = scene::SrgbToLinear(v / 255.0f);
+    static cv::Vec3f ToLinear(const Pixel& p) {
+        const std::array<float, 256>& linear = scene::Srgb8ToLinear();
+        return {linear[p[0]], linear[p[1]], linear[p[2]]};
     }
-    cv::Vec3f ToLinear(const Pixel& p) const { return {linear[p[0]], linear[p[1]], linear[p[2]]}; }
-    static Pixel FromLinear(const cv::Vec3f& c) {
-        Pixel out;
-        for (int i = 0; i < 3; ++i) out[i] = static_cast<uint8_t>(std::lround(255 * scene::LinearToSrgb(c[i])));
-        return out;
-    }
+    static Pixel FromLinear(const cv::Vec3f& c) { return {scene::LinearToSrgb8(c[0]), scene::LinearToSrgb8(c[1]), scene::LinearToSrgb8(c[2])}; }
 };
 struct Linear {
     using Pixel = cv::Vec3f;
@@ -44,7 +39,6 @@ template <typename Encoding>
 void Resolve(cv::Mat& color, const cv::Mat& raster_depth_m, const cv::Mat& instance_ids, const std::vector<cv::Point>& pixels, int n,
              const std::vector<SubpixelHit>& hits) {
     using Pixel = typename Encoding::Pixel;
-    const Encoding encoding;
     const cv::Mat shaded = color.clone();  // the sources, before any pixel is resolved
     for (size_t p = 0; p < pixels.size(); ++p) {
         const cv::Point& at = pixels[p];
@@ -63,7 +57,7 @@ void Resolve(cv::Mat& color, const cv::Mat& raster_depth_m, const cv::Mat& insta
                     if (d < nearest) nearest = d, source = {x, y};
                 }
             }
-            sum += encoding.ToLinear(shaded.at<Pixel>(source));
+            sum += Encoding::ToLinear(shaded.at<Pixel>(source));
         }
         color.at<Pixel>(at) = Encoding::FromLinear(sum / static_cast<float>(n * n));
     }

@@ -79,7 +79,7 @@ void ApplyColorSensor(const scene::ColorSensor& sensor, const scene::CameraIntri
     static const std::vector<uint8_t> encode = [] {
         std::vector<uint8_t> e(kEncodeSteps + 1);
         for (int i = 0; i <= kEncodeSteps; ++i) {
-            e[i] = static_cast<uint8_t>(std::lround(255 * scene::LinearToSrgb(static_cast<float>(i) / kEncodeSteps)));
+            e[i] = scene::LinearToSrgb8(static_cast<float>(i) / kEncodeSteps);
         }
         return e;
     }();

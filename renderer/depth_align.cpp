@@ -82,8 +82,7 @@ cv::Mat ColorAtDepth(const cv::Mat& depth_m, const scene::CameraIntrinsics& dept
         const float g = gain_rgb[2 - c];
         BERRYSYNTH_CHECK(g > 0);
         for (int v = 0; v < 256; ++v) {
-            const float linear = std::min(1.0f, scene::SrgbToLinear(v / 255.0f) / g);
-            ungain[c][v] = v == 255 ? 255 : static_cast<uint8_t>(std::lround(255 * scene::LinearToSrgb(linear)));
+            ungain[c][v] = v == 255 ? 255 : scene::LinearToSrgb8(std::min(1.0f, scene::Srgb8ToLinear()[v] / g));
         }
     }
     const Eigen::Matrix3d rotation = color_from_depth.linear();
@@ -110,7 +109,7 @@ cv::Mat ColorAtDepth(const cv::Mat& depth_m, const scene::CameraIntrinsics& dept
             const cv::Vec3f c = color_bgr.at<cv::Vec3f>(y, x);  // linear, gain applied, unclipped
             for (int k = 0; k < 3; ++k) {
                 const float linear = c[k] >= 1 ? 1.0f : std::max(0.0f, c[k]) / gain_rgb[2 - k];  // clipped stays clipped
-                o[u][k] = static_cast<uint8_t>(std::lround(255 * scene::LinearToSrgb(std::min(1.0f, linear))));
+                o[u][k] = scene::LinearToSrgb8(std::min(1.0f, linear));
             }
         }
     }

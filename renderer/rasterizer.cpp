@@ -903,18 +903,17 @@ void Rasterizer::Shade(const scene::FrameDescription& frame, const std::vector<c
         const Eigen::Vector3f bg = frame.background.cwiseProduct(gain);
         std::array<std::array<float, 256>, 3> picture_linear;  // per BGR channel
         for (int c = 0; c < 3; ++c) {
-            for (int v = 0; v < 256; ++v) picture_linear[c][v] = scene::SrgbToLinear(v / 255.0f) * gain[2 - c];
+            for (int v = 0; v < 256; ++v) picture_linear[c][v] = scene::Srgb8ToLinear()[v] * gain[2 - c];
         }
         ComposeBackground(rgba, picture, picture_linear, cv::Vec3f(bg.z(), bg.y(), bg.x()), color_bgr);
         return;
     }
     color_bgr.create(k.height, k.width, CV_8UC3);
-    const auto to_srgb8 = [](float c) { return static_cast<uint8_t>(std::lround(scene::LinearToSrgb(c) * 255)); };
     const Eigen::Vector3f bg = frame.background.cwiseProduct(gain);
-    const cv::Vec3b sky(to_srgb8(bg.z()), to_srgb8(bg.y()), to_srgb8(bg.x()));
+    const cv::Vec3b sky(scene::LinearToSrgb8(bg.z()), scene::LinearToSrgb8(bg.y()), scene::LinearToSrgb8(bg.x()));
     std::array<std::array<uint8_t, 256>, 3> picture_gain;  // per BGR channel
     for (int c = 0; c < 3; ++c) {
-        for (int v = 0; v < 256; ++v) picture_gain[c][v] = gain[2 - c] == 1 ? v : to_srgb8(scene::SrgbToLinear(v / 255.0f) * gain[2 - c]);
+        for (int v = 0; v < 256; ++v) picture_gain[c][v] = gain[2 - c] == 1 ? v : scene::LinearToSrgb8(scene::Srgb8ToLinear()[v] * gain[2 - c]);
     }
     ComposeBackground(rgba, picture, picture_gain, sky, color_bgr);
 }

@@ -42,6 +42,12 @@ void SetRay(RTCRay16& ray, int i, const Eigen::Vector3f& origin, const Eigen::Ve
     ray.flags[i] = 0;
 }
 
+// The direction (camera z = 1) of the camera ray through pixel coordinates (x, y), pixel (u, v)'s
+// centre at (u, v).
+Eigen::Vector3f PixelDirection(const scene::CameraIntrinsics& k, double x, double y) {
+    return {static_cast<float>((x - k.cx) / k.fx), static_cast<float>((y - k.cy) / k.fy), 1.0f};
+}
+
 // Fills `ray` with the camera rays through the tile of pixels at (tx, ty), those inside
 // [x_end, y_end) valid, in coordinates where the camera centre is `origin` and its axes the
 // columns of `rotation`. Directions have camera z = 1, so a hit's t is its z-depth.
@@ -50,7 +56,7 @@ void CameraRays(const scene::CameraIntrinsics& k, int tx, int ty, int x_end, int
     for (int i = 0; i < 16; ++i) {
         const int x = tx + i % kTileW, y = ty + i / kTileW;
         valid[i] = x < x_end && y < y_end ? -1 : 0;
-        const Eigen::Vector3f d = rotation * Eigen::Vector3f(static_cast<float>((x - k.cx) / k.fx), static_cast<float>((y - k.cy) / k.fy), 1.0f);
+        const Eigen::Vector3f d = rotation * PixelDirection(k, x, y);
         SetRay(ray, i, origin, d, std::numeric_limits<float>::infinity(), 0xFFFFFFFF);
     }
 }
@@ -326,11 +332,11 @@ struct RayCaster::Impl {
 
 RayCaster::RayCaster(int threads) : impl_(std::make_unique<Impl>()) {
     impl_->threads = std::max(1, threads);
-    // BVH builds run on one thread (Impl::Commit); rays are traced on our own `threads`
-    // (ParallelRows). The kernels are AVX2's at most: Embree's AVX-512 ones round some hits
-    // differently (1 to 3 pixels of a 640x480 frame one depth unit, 1 mm,
-    // apart: 8 of the golden's depth PNGs on an AVX-512 machine), and a seed must give the same
-    // dataset on every machine (docs/performance.md: about 9 % fewer frames/s where AVX-512 exists).
+    // BVH builds run on one thread (Impl::Commit); rays are traced by the threads that call
+    // CastRows and CastSubpixels. The kernels are AVX2's at most: Embree's AVX-512 ones round
+    // some hits differently (1 to 3 pixels of a 640x480 frame one depth unit, 1 mm, apart: 8 of
+    // the golden's depth PNGs on an AVX-512 machine), and a seed must give the same dataset on
+    // every machine (docs/performance.md: about 9 % fewer frames/s where AVX-512 exists).
     impl_->device = rtcNewDevice("max_isa=avx2");
     if (impl_->device == nullptr) ThrowIo("Embree could not create a device");
     impl_->device_owner.reset(impl_->device);
@@ -508,8 +514,7 @@ void RayCaster::CastSubpixels() {
             const size_t j = first + i;
             valid[i] = j < out.size() ? -1 : 0;
             const cv::Point2f s = valid[i] ? SubpixelPosition((*job.subpixel_pixels)[j / per_pixel], static_cast<int>(j % per_pixel), n) : cv::Point2f(0, 0);
-            const Eigen::Vector3f d(static_cast<float>((s.x - k.cx) / k.fx), static_cast<float>((s.y - k.cy) / k.fy), 1.0f);
-            SetRay(rh.ray, i, Eigen::Vector3f::Zero(), d, std::numeric_limits<float>::infinity(), 0xFFFFFFFF);
+            SetRay(rh.ray, i, Eigen::Vector3f::Zero(), PixelDirection(k, s.x, s.y), std::numeric_limits<float>::infinity(), 0xFFFFFFFF);
         }
         std::fill_n(rh.hit.geomID, 16, RTC_INVALID_GEOMETRY_ID);
         std::fill_n(rh.hit.instID[0], 16, RTC_INVALID_GEOMETRY_ID);

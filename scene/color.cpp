@@ -27,6 +27,17 @@ double SrgbToLinear(double c) { return Decode(c); }
 float LinearToSrgb(float c) { return Encode(c); }
 double LinearToSrgb(double c) { return Encode(c); }
 
+uint8_t LinearToSrgb8(float c) { return static_cast<uint8_t>(std::lround(255 * LinearToSrgb(c))); }
+
+const std::array<float, 256>& Srgb8ToLinear() {
+    static const std::array<float, 256> table = [] {
+        std::array<float, 256> t;
+        for (int v = 0; v < 256; ++v) t[v] = SrgbToLinear(v / 255.0f);
+        return t;
+    }();
+    return table;
+}
+
 Eigen::Vector3f SrgbToLinear(const Eigen::Vector3f& c) {
     return {SrgbToLinear(c.x()), SrgbToLinear(c.y()), SrgbToLinear(c.z())};
 }

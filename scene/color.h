@@ -2,6 +2,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <cstdint>
 #include <optional>
 
 namespace berrysynth::scene {
@@ -13,6 +15,10 @@ double SrgbToLinear(double c);
 float LinearToSrgb(float c);
 double LinearToSrgb(double c);
 Eigen::Vector3f SrgbToLinear(const Eigen::Vector3f& c);
+// 8-bit sRGB code values: the code of linear c (LinearToSrgb(c) * 255, rounded), and the linear
+// value of each code (SrgbToLinear(v / 255), indexed by v).
+uint8_t LinearToSrgb8(float c);
+const std::array<float, 256>& Srgb8ToLinear();
 
 // A jitter of an sRGB colour in HSV (the hexcone model on the sRGB values, as image tools do):
 // the hue turned by hue_deg, wrapping around; saturation and value multiplied by their factors,

@@ -24,8 +24,7 @@ constexpr float kCosineBand[kShCoefficients] = {1, 2.0f / 3, 2.0f / 3, 2.0f / 3,
 
 // The radiance coefficients times the cosine kernel, summed over every texel by its solid angle.
 std::array<Eigen::Vector3f, kShCoefficients> ProjectAmbient(const Panorama& p) {
-    std::array<float, 256> linear;
-    for (int v = 0; v < 256; ++v) linear[v] = SrgbToLinear(v / 255.0f);
+    const std::array<float, 256>& linear = Srgb8ToLinear();
     // Rows on every core, each summed on its own and the rows added in order: the same sum
     // whatever the cores.
     std::vector<std::array<Eigen::Vector3d, kShCoefficients>> rows(p.height);

@@ -38,10 +38,21 @@ double Rng::Uniform(double a, double b) { return a + (b - a) * Uniform(); }
 
 float Rng::UniformFloat(float a, float b) { return a + static_cast<float>(Uniform()) * (b - a); }
 
+namespace {
+// Box-Muller's radius and angle of two uniforms in [0, 1); 1 - u1 is in (0, 1]: log is finite.
+double BoxMullerRadius(double u1) { return std::sqrt(-2.0 * std::log(1.0 - u1)); }
+double BoxMullerAngle(double u2) { return 2.0 * std::numbers::pi * u2; }
+}  // namespace
+
 double Rng::Normal() {
-    const double u1 = 1.0 - Uniform();  // (0, 1]: log is finite
-    const double u2 = Uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+    const double r = BoxMullerRadius(Uniform());
+    return r * std::cos(BoxMullerAngle(Uniform()));
+}
+
+std::pair<double, double> Rng::NormalPair() {
+    const double r = BoxMullerRadius(Uniform());
+    const double angle = BoxMullerAngle(Uniform());
+    return {r * std::cos(angle), r * std::sin(angle)};
 }
 
 int Rng::UniformInt(int n) {

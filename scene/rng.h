@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 
 namespace berrysynth::scene {
 
@@ -25,6 +26,9 @@ public:
     double Uniform();                    // [0, 1)
     double Uniform(double a, double b);  // [a, b)
     double Normal();                     // standard normal (Box-Muller, no cached pair)
+    // Two independent standard normals, both halves of one Box-Muller pair (Normal()'s first, then
+    // its sine partner): half the logs and roots per draw.
+    std::pair<double, double> NormalPair();
     int UniformInt(int n);               // [0, n)
     // a + float(Uniform()) * (b - a) in float arithmetic, which can round up to b.
     float UniformFloat(float a, float b);

@@ -95,7 +95,7 @@ GroundTile MakeGroundTile(GroundKind kind, uint64_t seed) {
                 }
             }
             sum += f;
-            const auto code = static_cast<uint8_t>(std::lround(LinearToSrgb(f) * 255));
+            const uint8_t code = LinearToSrgb8(f);
             uint8_t* p = &t.rgba[4 * (static_cast<size_t>(y) * kTilePx + x)];
             p[0] = p[1] = p[2] = code;
             p[3] = 255;
