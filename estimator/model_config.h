@@ -36,6 +36,11 @@ struct ModelConfig {
     // wherever it sits in the image only in that frame: at the border of a 69-degree lens the ray
     // is 35 degrees off the optical axis, and a camera-frame label would be that much off.
     bool ray_frame = true;
+    // Left-right mirror symmetry: training mirrors each crop at random (its label's x negated in
+    // the network's frame), and predictions are the mean of the outputs for the crop and its
+    // mirror (x negated back). A berry and its mirror image are both berries, so this doubles
+    // the looks a set holds and halves the network's left-right bias.
+    bool mirror = false;
 };
 
 }  // namespace berrysynth::estimator

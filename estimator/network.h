@@ -43,6 +43,15 @@ torch::Tensor OrientationLoss(const torch::Tensor& raw, const torch::Tensor& tar
 // raw [N, 3] to unit vectors; a zero vector (never seen in practice) becomes +z.
 torch::Tensor NormaliseOrientation(const torch::Tensor& raw);
 
+// [N, 3] orientations of crops mirrored left-right (x.flip({3})): x negated in the network's
+// frame (ModelConfig::mirror).
+torch::Tensor MirrorOrientation(const torch::Tensor& v);
+// x [N, C, S, S] and its mirror in one batch: torch::cat({x, x.flip({3})}), for MirroredMean.
+torch::Tensor WithMirrors(const torch::Tensor& x);
+// The prediction of a mirror model from the unit outputs [2N, 3] for WithMirrors(x): the
+// normalised mean of each crop's output and its mirror's, mirrored back.
+torch::Tensor MirroredMean(const torch::Tensor& both);
+
 // Training crops [N, C, S, S] augmented as Augmentation says (trainer.h), drawing from torch's
 // global generator. `mask`: [N, 1, S, S] float, 1 on the fruit, or an undefined tensor.
 torch::Tensor AugmentBatch(const torch::Tensor& x, const torch::Tensor& mask,

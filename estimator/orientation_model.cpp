@@ -18,7 +18,9 @@ namespace nn = torch::nn;
 using nlohmann::json;
 
 constexpr const char* kMetadataKey = "berrysynth_estimator_json";
-constexpr int kModelFormatVersion = 1;
+// 2 added "mirror" (ModelConfig::mirror); a version-1 file is read as a model without it. An
+// older berrysynth refuses version 2 rather than predict without the mirror mean.
+constexpr int kModelFormatVersion = 2;
 
 json CameraToJson(const scene::CameraIntrinsics& k) {
     return {{"name", k.name},
@@ -61,6 +63,7 @@ json InfoToJson(const ModelInfo& info) {
         {"batch_norm", c.batch_norm},
         {"dropout", c.dropout},
         {"ray_frame", c.ray_frame},
+        {"mirror", c.mirror},
         {"min_visib_fract", info.filter.min_visib_fract},
         {"min_area_px", info.filter.min_area_px},
         {"coverage",
@@ -82,10 +85,11 @@ json InfoToJson(const ModelInfo& info) {
 }
 
 ModelInfo InfoFromJson(const json& j) {
-    if (j.at("format_version").get<int>() != kModelFormatVersion) {
+    const int version = j.at("format_version").get<int>();
+    if (version != 1 && version != kModelFormatVersion) {
         throw std::runtime_error("model format_version " + j.at("format_version").dump() +
-                                 " (this berrysynth reads " + std::to_string(kModelFormatVersion) +
-                                 ")");
+                                 " (this berrysynth reads 1 to " +
+                                 std::to_string(kModelFormatVersion) + ")");
     }
     ModelInfo info;
     ModelConfig& c = info.config;
@@ -98,6 +102,7 @@ ModelInfo InfoFromJson(const json& j) {
     c.batch_norm = j.at("batch_norm").get<bool>();
     c.dropout = j.at("dropout").get<double>();
     c.ray_frame = j.at("ray_frame").get<bool>();
+    c.mirror = version >= 2 && j.at("mirror").get<bool>();
     info.filter.min_visib_fract = j.at("min_visib_fract").get<double>();
     info.filter.min_area_px = j.at("min_area_px").get<int64_t>();
     const json& cov = j.at("coverage");
@@ -214,6 +219,17 @@ torch::Tensor NormaliseOrientation(const torch::Tensor& raw) {
     return raw / raw.norm(2, 1, true).clamp_min(1e-12);
 }
 
+torch::Tensor MirrorOrientation(const torch::Tensor& v) {
+    return v * torch::tensor({-1.0f, 1.0f, 1.0f}, v.options()).view({1, 3});
+}
+
+torch::Tensor WithMirrors(const torch::Tensor& x) { return torch::cat({x, x.flip({3})}); }
+
+torch::Tensor MirroredMean(const torch::Tensor& both) {
+    const int64_t n = both.size(0) / 2;
+    return NormaliseOrientation(both.slice(0, 0, n) + MirrorOrientation(both.slice(0, n)));
+}
+
 torch::Tensor OrientationLoss(const torch::Tensor& raw, const torch::Tensor& target) {
     const torch::Tensor cosine = (NormaliseOrientation(raw) * target).sum(1);
     return ((1 - cosine) / 2).mean();
@@ -308,7 +324,10 @@ std::vector<Eigen::Vector3d> OrientationModel::PredictNetworkFrame(const float* 
         const int64_t count = static_cast<int64_t>(std::min(batch_size, n - start));
         const torch::Tensor x = torch::from_blob(const_cast<float*>(chw) + start * c * s * s,
                                                  {count, c, s, s}, torch::kFloat32);
-        const torch::Tensor p = impl_->Infer(x).to(torch::kFloat64).contiguous();
+        const torch::Tensor p = (config().mirror ? MirroredMean(impl_->Infer(WithMirrors(x)))
+                                                 : impl_->Infer(x))
+                                    .to(torch::kFloat64)
+                                    .contiguous();
         const double* d = p.data_ptr<double>();
         for (int64_t i = 0; i < count; ++i)
             out[start + i] = Eigen::Vector3d(d[3 * i], d[3 * i + 1], d[3 * i + 2]);

@@ -150,6 +150,28 @@ cv::Mat SampleSet::CropImage(size_t i) const {
     return out;
 }
 
+void AppendSampleSet(SampleSet& set, SampleSet&& more) {
+    if (set.samples.empty()) {
+        set = std::move(more);
+        return;
+    }
+    BERRYSYNTH_CHECK(more.config.modality == set.config.modality &&
+                     more.config.crop.input_size_px == set.config.crop.input_size_px);
+    int64_t next_frame = 0;
+    for (const Sample& s : set.samples) next_frame = std::max(next_frame, s.frame_index + 1);
+    const bool masks = !set.masks.empty() && !more.masks.empty();
+    for (Sample& s : more.samples) {
+        s.frame_index += next_frame;
+        set.samples.push_back(s);
+    }
+    set.pixels.insert(set.pixels.end(), more.pixels.begin(), more.pixels.end());
+    if (masks) {
+        set.masks.insert(set.masks.end(), more.masks.begin(), more.masks.end());
+    } else {
+        set.masks.clear();
+    }
+}
+
 void CropToChw(const cv::Mat& crop, float* out) {
     BERRYSYNTH_CHECK(crop.depth() == CV_32F && crop.isContinuous());
     const int c = crop.channels();

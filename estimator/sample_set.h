@@ -95,6 +95,11 @@ SampleSet LoadSampleSet(const std::filesystem::path& dataset_dir, const ModelCon
                         const SampleFilter& filter, const BoxOptions& boxes, int threads,
                         LoadStats* stats = nullptr);
 
+// Appends `more` (crops of the same configuration) to `set`, for training on several datasets:
+// its frame indices are moved past `set`'s, so that the validation split still holds out whole
+// frames. `set` keeps its camera; it keeps masks only if both have them.
+void AppendSampleSet(SampleSet& set, SampleSet&& more);
+
 // HWC crop (MakeCrop) into CHW floats.
 void CropToChw(const cv::Mat& crop, float* out);
 

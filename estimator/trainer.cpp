@@ -166,6 +166,7 @@ json Fingerprint(const ModelConfig& c, const TrainOptions& o, const SampleSet& s
             {"margin", c.crop.margin}, {"depth_scale_m", c.crop.depth_scale_m},
             {"depth_clamp", c.crop.depth_clamp}, {"width", c.width},
             {"batch_norm", c.batch_norm}, {"dropout", c.dropout}, {"ray_frame", c.ray_frame},
+            {"mirror", c.mirror},
             {"epochs", o.max_epochs}, {"batch_size", o.batch_size}, {"lr", o.learning_rate},
             {"val_split", o.val_split}, {"patience", o.patience}, {"lr_patience", o.lr_patience},
             {"seed", o.seed},
@@ -271,6 +272,7 @@ int Train(OrientationModel& model, const SampleSet& set, const TrainOptions& opt
     OrientationModel::Impl& impl = model.impl();
     OrientationNet& net = impl.net;
     const Split split = SplitByFrame(set, options.val_split, options.seed);
+    const bool mirror = model.config().mirror;
 
     const int64_t n = static_cast<int64_t>(set.samples.size());
     const int64_t c = set.Channels(), s = set.config.crop.input_size_px;
@@ -318,15 +320,19 @@ int Train(OrientationModel& model, const SampleSet& set, const TrainOptions& opt
                 std::vector<int64_t>(st.order.begin() + b, st.order.begin() + end),
                 torch::kInt64);
             torch::Tensor x = data.index_select(0, index);
-            if (options.augmentation.enabled) {
-                x = AugmentBatch(
-                    x,
-                    have_masks ? masks.index_select(0, index).to(torch::kFloat32) : torch::Tensor(),
-                    options.augmentation);
+            torch::Tensor y = labels.index_select(0, index);
+            torch::Tensor mask =
+                have_masks ? masks.index_select(0, index).to(torch::kFloat32) : torch::Tensor();
+            if (mirror) {  // each crop mirrored with probability 1/2, its label with it
+                const torch::Tensor flip = torch::rand({x.size(0)}) < 0.5;
+                x = torch::where(flip.view({-1, 1, 1, 1}), x.flip({3}), x);
+                y = torch::where(flip.view({-1, 1}), MirrorOrientation(y), y);
+                if (mask.defined())
+                    mask = torch::where(flip.view({-1, 1, 1, 1}), mask.flip({3}), mask);
             }
+            if (options.augmentation.enabled) x = AugmentBatch(x, mask, options.augmentation);
             optimizer.zero_grad();
-            const torch::Tensor loss =
-                OrientationLoss(net->forward(x), labels.index_select(0, index));
+            const torch::Tensor loss = OrientationLoss(net->forward(x), y);
             loss.backward();
             optimizer.step();
             loss_sum += loss.item<double>() * static_cast<double>(end - b);
@@ -339,7 +345,10 @@ int Train(OrientationModel& model, const SampleSet& set, const TrainOptions& opt
             torch::NoGradGuard no_grad;
             for (int64_t b = 0; b < val_x.size(0); b += 256) {
                 const int64_t end = std::min<int64_t>(val_x.size(0), b + 256);
-                const torch::Tensor p = NormaliseOrientation(net->forward(val_x.slice(0, b, end)));
+                const torch::Tensor vx = val_x.slice(0, b, end);
+                const torch::Tensor p =
+                    mirror ? MirroredMean(NormaliseOrientation(net->forward(WithMirrors(vx))))
+                           : NormaliseOrientation(net->forward(vx));
                 const torch::Tensor cosine = (p * val_y.slice(0, b, end)).sum(1).clamp(-1, 1);
                 val_loss += ((1 - cosine) / 2).sum().item<double>();
                 val_angle_sum += torch::acos(cosine.to(torch::kFloat64)).sum().item<double>();

@@ -48,11 +48,13 @@ void TakeNetworkOf(const estimator::ModelConfig& init, const std::string& path,
 
 Command AddTrainCommand(CLI::App& app) {
     struct Args {
-        std::string dataset, model, init, modality = "rgbd", depth_reference = "mask";
+        std::vector<std::string> datasets;
+        std::string model, init, modality = "rgbd", depth_reference = "mask";
         estimator::ModelConfig config;
         estimator::TrainOptions train;
         estimator::SampleFilter filter;
-        bool no_batch_norm = false, camera_frame = false, quiet = false, force = false;
+        bool no_batch_norm = false, camera_frame = false, mirror = false, quiet = false,
+             force = false;
         // One: on a shared machine two OpenMP threads collapse (reference/estimator.md: a train
         // step 211 -> 376 ms, measured here 250 -> 32 crops/s), and one is reproducible bit for
         // bit.
@@ -61,8 +63,9 @@ Command AddTrainCommand(CLI::App& app) {
     auto args = std::make_shared<Args>();
     CLI::App* sub =
         app.add_subcommand(kEstimatorCommands[0].first, kEstimatorCommands[0].second);
-    sub->add_option("dataset", args->dataset,
-                    "Dataset folder (annotations.json, rgb/, depth/, instances/)")
+    sub->add_option("dataset", args->datasets,
+                    "Dataset folders (annotations.json, rgb/, depth/, instances/); several are "
+                    "trained on as one set")
         ->required();
     sub->add_option("-o,--out", args->model, "Model file to write (.pt)")->required();
     sub->add_option("--modality", args->modality, "Input channels: rgb or rgbd")
@@ -112,6 +115,9 @@ Command AddTrainCommand(CLI::App& app) {
     sub->add_flag("--no-batch-norm", args->no_batch_norm, "No BatchNorm after the convolutions");
     sub->add_flag("--camera-frame", args->camera_frame,
                   "Learn camera-frame labels directly instead of the crop ray's frame");
+    sub->add_flag("--mirror", args->mirror,
+                  "Train on crops mirrored left-right at random and predict the mean for the crop "
+                  "and its mirror (also turns it on for an --init model)");
     sub->add_flag("--augment", args->train.augmentation.enabled,
                   "Brightness, tint, noise and crop jitter on training crops");
     sub->add_option("--crop-jitter", args->train.augmentation.jitter,
@@ -175,12 +181,22 @@ Command AddTrainCommand(CLI::App& app) {
             estimator::LoadStats stats;
             estimator::BoxOptions boxes;  // the annotations' boxes
             boxes.depth_reference = estimator::ParseDepthReference(a.depth_reference);
-            const estimator::SampleSet set = estimator::LoadSampleSet(
-                a.dataset, a.config, a.filter, boxes, DefaultThreads(), &stats);
-            // Even with -q: a model trained on part of a run should not pass unnoticed.
-            if (stats.unfinished) {
-                std::fprintf(stderr, "%s\n",
-                             exporters::UnfinishedRunNote(a.dataset, *stats.unfinished).c_str());
+            estimator::SampleSet set;
+            std::string datasets;
+            for (const std::string& dataset : a.datasets) {
+                estimator::LoadStats one;
+                estimator::AppendSampleSet(
+                    set, estimator::LoadSampleSet(dataset, a.config, a.filter, boxes,
+                                                  DefaultThreads(), &one));
+                // Even with -q: a model trained on part of a run should not pass unnoticed.
+                if (one.unfinished) {
+                    std::fprintf(stderr, "%s\n",
+                                 exporters::UnfinishedRunNote(dataset, *one.unfinished).c_str());
+                }
+                stats.frames += one.frames, stats.fruit += one.fruit, stats.kept += one.kept;
+                stats.dropped_visibility += one.dropped_visibility;
+                stats.dropped_area += one.dropped_area, stats.seconds += one.seconds;
+                datasets += (datasets.empty() ? "" : " ") + dataset;
             }
             if (!a.quiet) {
                 std::fprintf(
@@ -198,7 +214,8 @@ Command AddTrainCommand(CLI::App& app) {
             model.info().seed = a.train.seed;
             model.info().init = a.init;
             model.info().filter = a.filter;
-            model.info().dataset = a.dataset;
+            model.info().dataset = datasets;
+            if (a.mirror) model.info().config.mirror = true;
             if (!a.quiet) {
                 std::fprintf(stderr,
                              "berrysynth: %s, %d px, width %g, %lld parameters, %d thread(s)\n",

@@ -296,6 +296,29 @@ TEST(EstimatorDeployTest, TrainInitBeginsFromTheGivenModel) {
     }
 }
 
+// train takes several datasets as one set: their frames and crops add up.
+TEST(EstimatorDeployTest, TrainOnSeveralDatasetsTakesTheCropsOfAll) {
+    const fs::path dir = ScratchDir();
+    const fs::path a = Render(dir, 2, "test.yaml", "a"), b = Render(dir, 3, "train.yaml", "b");
+    const auto counts = [&](const std::string& datasets) {
+        const CommandResult r = RunBerrysynth("train " + datasets + " -o " + Quoted(dir / "m.pt") +
+                                              " --epochs 1 --width 0.0625 --input-size 32 "
+                                              "--threads 1 --force");
+        EXPECT_EQ(r.exit_code, 0) << r.output;
+        std::smatch m;
+        EXPECT_TRUE(std::regex_search(
+            r.output, m, std::regex(R"(([0-9]+) frames, [0-9]+ fruit, ([0-9]+) crops)")))
+            << r.output;
+        return m.empty() ? std::pair<int, int>() : std::pair(std::stoi(m[1]), std::stoi(m[2]));
+    };
+    const auto one = counts(Quoted(a)), other = counts(Quoted(b));
+    const auto both = counts(Quoted(a) + " " + Quoted(b));
+    EXPECT_EQ(one.first, 2);
+    EXPECT_EQ(both.first, 5);
+    EXPECT_GT(one.second, 0);
+    EXPECT_EQ(both.second, one.second + other.second);
+}
+
 // predict without --model takes the shipped model for its inputs (assets/models/rgbd.pt with
 // depth, rgb.pt without), and both are trained models: on a frame of the paper's test their
 // vectors are near the labels (the shipped models' mean on the whole paper test is 10-13 deg).

@@ -133,6 +133,45 @@ TEST(NetworkTest, SaveLoadRoundTripGivesIdenticalPredictions) {
     }
 }
 
+// The crops mirrored left-right, in the SampleSet layout.
+std::vector<float> Mirrored(const std::vector<float>& crops, const ModelConfig& c) {
+    const int64_t s = c.crop.input_size_px;
+    const int64_t n = static_cast<int64_t>(crops.size()) / (ChannelCount(c.modality) * s * s);
+    const torch::Tensor t =
+        torch::from_blob(const_cast<float*>(crops.data()), {n, ChannelCount(c.modality), s, s})
+            .flip({3})
+            .contiguous();
+    return std::vector<float>(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
+}
+
+TEST(NetworkTest, AMirrorModelPredictsTheMirrorForTheMirroredCrop) {
+    const std::filesystem::path dir = testing::ScratchDir();
+    ModelConfig c = SmallConfig(Modality::kRgbd, true);
+    const std::vector<float> crops = RandomCrops(12, c), mirrored = Mirrored(crops, c);
+    // Without the mirror mean a network (random weights) is not symmetric...
+    const OrientationModel plain(c, 3);
+    const auto p = plain.PredictNetworkFrame(crops.data(), 12, 5);
+    const auto pm = plain.PredictNetworkFrame(mirrored.data(), 12, 5);
+    double asymmetry = 0;
+    for (size_t i = 0; i < p.size(); ++i)
+        asymmetry = std::max(
+            asymmetry, (p[i] - Eigen::Vector3d(-pm[i].x(), pm[i].y(), pm[i].z())).norm());
+    EXPECT_GT(asymmetry, 1e-3);
+    // ...with it the same weights are, and the flag survives a save.
+    c.mirror = true;
+    OrientationModel(c, 3).Save(dir / "mirror.pt");
+    const OrientationModel model = OrientationModel::Load(dir / "mirror.pt");
+    ASSERT_TRUE(model.config().mirror);
+    const auto a = model.PredictNetworkFrame(crops.data(), 12, 5);
+    const auto b = model.PredictNetworkFrame(mirrored.data(), 12, 5);
+    for (size_t i = 0; i < a.size(); ++i) {
+        EXPECT_NEAR(a[i].x(), -b[i].x(), 1e-6) << i;
+        EXPECT_NEAR(a[i].y(), b[i].y(), 1e-6) << i;
+        EXPECT_NEAR(a[i].z(), b[i].z(), 1e-6) << i;
+        EXPECT_NEAR(a[i].norm(), 1, 1e-6);
+    }
+}
+
 TEST(NetworkTest, LoadRejectsAFileThatIsNoModel) {
     const std::filesystem::path dir = testing::ScratchDir();
     EXPECT_THROW(OrientationModel::Load(dir / "missing.pt"), Error);

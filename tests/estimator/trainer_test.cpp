@@ -56,9 +56,11 @@ struct ToyRun {
     ModelInfo info;
 };
 
-ToyRun TrainToy(const SampleSet& set, int threads, int epochs) {
+ToyRun TrainToy(const SampleSet& set, int threads, int epochs, bool mirror = false) {
     ConfigureRuntime(threads);
-    OrientationModel model(set.config, 5);
+    ModelConfig config = set.config;
+    config.mirror = mirror;
+    OrientationModel model(config, 5);
     TrainOptions options;
     options.max_epochs = epochs;
     options.seed = 5;
@@ -83,6 +85,32 @@ TEST(TrainerTest, LearnsTheToyAndKeepsTheBestEpoch) {
     EXPECT_EQ(run.info.val_samples, 24);  // 12 of 120 frames
     EXPECT_EQ(run.info.coverage.Total(), run.info.train_samples);
     for (const Eigen::Vector3d& p : run.predictions) EXPECT_NEAR(p.norm(), 1, 1e-6);
+}
+
+TEST(TrainerTest, MirrorTrainingMirrorsTheLabelsWithTheCrops) {
+    // The toy's crops mirror as its labels do (x negated), so a mirror model learns it as well as
+    // a plain one; with crops mirrored but labels not it could not learn x at all.
+    const SampleSet set = ToySet(240, 1);
+    const ToyRun plain = TrainToy(set, 1, 6), mirror = TrainToy(set, 1, 6, true);
+    EXPECT_LT(mirror.info.best_val_loss, plain.epochs.front().val_loss);
+    EXPECT_LT(mirror.info.best_val_loss, 1.3 * plain.info.best_val_loss);
+    EXPECT_TRUE(mirror.info.config.mirror);
+    for (const Eigen::Vector3d& p : mirror.predictions) EXPECT_NEAR(p.norm(), 1, 1e-6);
+}
+
+TEST(TrainerTest, AppendedSetsKeepTheirFramesApart) {
+    SampleSet set = ToySet(10, 1);
+    const size_t floats = set.pixels.size();
+    AppendSampleSet(set, ToySet(6, 2));
+    ASSERT_EQ(set.samples.size(), 16u);
+    EXPECT_EQ(set.pixels.size(), floats * 16 / 10);
+    EXPECT_EQ(set.samples[9].frame_index, 4);
+    EXPECT_EQ(set.samples[10].frame_index, 5);  // the second set's frame 0
+    EXPECT_EQ(set.samples[15].frame_index, 7);
+    EXPECT_EQ(set.pixels[floats], ToySet(6, 2).pixels[0]);
+    SampleSet empty;
+    AppendSampleSet(empty, ToySet(6, 2));
+    EXPECT_EQ(empty.samples.size(), 6u);
 }
 
 TEST(TrainerTest, OneThreadIsBitForBitReproducible) {
