@@ -321,7 +321,7 @@ TEST(EstimatorDeployTest, TrainOnSeveralDatasetsTakesTheCropsOfAll) {
 
 // predict without --model takes the shipped model for its inputs (assets/models/rgbd.pt with
 // depth, rgb.pt without), and both are trained models: on a frame of the paper's test their
-// vectors are near the labels (the shipped models' mean on the whole paper test is 10-13 deg).
+// vectors are near the labels (the shipped models' mean on the whole paper test is 9-12 deg).
 TEST(EstimatorDeployTest, PredictWithoutModelUsesTheShippedOnes) {
     const fs::path dir = ScratchDir();
     const fs::path data = Render(dir, 1);
