@@ -12,7 +12,8 @@ update=${2:-}
 cd "$(dirname "$0")/../.."
 golden=tests/golden/datasets.sha256
 
-# spec (relative to the repo) and frame count; every spec in scenes/ except invalid/ and sweeps.
+# spec (relative to the repo) and frame count; every spec in scenes/ except invalid/ and sweeps
+# (the training recipes and held-out test specs of the shipped models included).
 cases=(
     scenes/demo.yaml:2
     scenes/realsense.yaml:2
@@ -33,6 +34,14 @@ cases=(
     scenes/bench/foliage_quality.yaml:1
     scenes/bench/foliage_d435.yaml:1
     scenes/bench/foliage_d435_active.yaml:1
+    scenes/train/broad.yaml:1
+    scenes/train/occluded.yaml:1
+    scenes/test/ovoid.yaml:1
+    scenes/test/d435_analytic.yaml:1
+    scenes/test/d435_active.yaml:1
+    scenes/test/bare.yaml:1
+    scenes/test/elsewhere_calyx.yaml:1
+    scenes/test/elsewhere_bare.yaml:1
 )
 
 tmp=$(mktemp -d /tmp/berrysynth-golden.XXXXXX)
