@@ -39,7 +39,9 @@ struct ModelConfig {
     // Left-right mirror symmetry: training mirrors each crop at random (its label's x negated in
     // the network's frame), and predictions are the mean of the outputs for the crop and its
     // mirror (x negated back). A berry and its mirror image are both berries, so this doubles
-    // the looks a set holds and halves the network's left-right bias.
+    // the looks a set holds, and the mirrored crop's prediction is exactly the mirrored
+    // prediction. The crop's mirror is the scene's mirror about the ray's vertical plane exactly
+    // on the optical axis; off it the ray frame's x stays close to the image's u.
     bool mirror = false;
 };
 
