@@ -40,8 +40,10 @@ struct ModelConfig {
     // the network's frame), and predictions are the mean of the outputs for the crop and its
     // mirror (x negated back). A berry and its mirror image are both berries, so this doubles
     // the looks a set holds, and the mirrored crop's prediction is exactly the mirrored
-    // prediction. The crop's mirror is the scene's mirror about the ray's vertical plane exactly
-    // on the optical axis; off it the ray frame's x stays close to the image's u.
+    // prediction. Negating x is the crop's mirror exactly on the optical axis; off it the ray
+    // frame's x turns away from the image's u, by up to 4.9 degrees at the corners of a 640x480
+    // image at fx 616 and 10.4 at fx 383 (computed from RayFromCamera's rotation), so a corner
+    // crop's mirrored label is off by up to twice that.
     bool mirror = false;
 };
 

@@ -85,6 +85,13 @@ struct LoadStats {
     int64_t dropped_visibility = 0, dropped_area = 0;
     double seconds = 0;
     std::optional<exporters::RunProgress> unfinished;  // a stopped run: its finished frames only
+
+    // Adds another dataset's counts and time (train on several); `unfinished` stays this one's.
+    void AddCounts(const LoadStats& other) {
+        frames += other.frames, fruit += other.fruit, kept += other.kept;
+        dropped_visibility += other.dropped_visibility, dropped_area += other.dropped_area;
+        seconds += other.seconds;
+    }
 };
 
 // Reads the dataset (exporters::ReadDataset: a stopped run's finished frames where there is no

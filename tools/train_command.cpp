@@ -193,9 +193,7 @@ Command AddTrainCommand(CLI::App& app) {
                     std::fprintf(stderr, "%s\n",
                                  exporters::UnfinishedRunNote(dataset, *one.unfinished).c_str());
                 }
-                stats.frames += one.frames, stats.fruit += one.fruit, stats.kept += one.kept;
-                stats.dropped_visibility += one.dropped_visibility;
-                stats.dropped_area += one.dropped_area, stats.seconds += one.seconds;
+                stats.AddCounts(one);
                 datasets += (datasets.empty() ? "" : " ") + dataset;
             }
             if (!a.quiet) {
